@@ -609,21 +609,25 @@ fn rows_of(
                 Err(e) => row.status = e.to_string(),
                 Ok(map) => match map.get(&f) {
                     None => row.status = NO_ESTIMATE.into(),
-                    Some(e) => {
-                        row.speed_m_s = Some(e.speed_m_s);
-                        row.sigma_speed_m_s = e.sigma_speed_m_s;
-                        if let Some([x, y, z]) = e.velocity_m_s {
-                            (row.vx_m_s, row.vy_m_s, row.vz_m_s) = (Some(x), Some(y), Some(z));
-                            // α from boresight (+y) toward +x (docs/PHYSICS.md §1).
-                            row.heading_rad = Some(x.atan2(y));
-                        }
-                        row.status = "ok".into();
-                    }
+                    Some(e) => set_estimate(&mut row, e),
                 },
             }
             row
         })
         .collect()
+}
+
+/// Fill a row with an estimate in the external contract's fields (externals and in-process
+/// methods): speed, σ when given, velocity and its heading when given, status `ok`.
+pub fn set_estimate(row: &mut ResultRow, e: &ExternalEstimate) {
+    row.speed_m_s = Some(e.speed_m_s);
+    row.sigma_speed_m_s = e.sigma_speed_m_s;
+    if let Some([x, y, z]) = e.velocity_m_s {
+        (row.vx_m_s, row.vy_m_s, row.vz_m_s) = (Some(x), Some(y), Some(z));
+        // α from boresight (+y) toward +x (docs/PHYSICS.md §1).
+        row.heading_rad = Some(x.atan2(y));
+    }
+    row.status = "ok".into();
 }
 
 /// Run one scene: the built-in methods, then every external in order on one capture.

@@ -17,6 +17,7 @@ pub mod record;
 pub mod report;
 pub mod results;
 pub mod run;
+pub mod session;
 pub mod staging;
 pub mod stress;
 pub mod stress_plot;

@@ -11,7 +11,7 @@ use egoradar_estimator::crb::frame_crb;
 use egoradar_estimator::{
     FrameInput, FrontEnd, FrontEndConfig, NoEstimate, UnknownMethod, make_estimator,
 };
-use egoradar_radar::{AdcFrame, FrameShape, ImuSample};
+use egoradar_radar::{AdcFrame, FrameShape, ImuSample, RadarConfig};
 use egoradar_scene::{Scene, SceneError, SimWorld};
 use egoradar_signal::{SignalError, Synthesizer};
 use egoradar_viz::VizError;
@@ -31,7 +31,38 @@ pub struct RunOptions {
     pub rerun_dir: Option<std::path::PathBuf>,
     /// Front-end settings shared by every method (detector, windows, …).
     pub front_end: FrontEndConfig,
+    /// Methods supplied by an embedding program, run after the built-ins on every frame.
+    pub in_process: Vec<InProcess>,
 }
+
+/// A speed estimator outside the registry that runs in-process beside the built-ins: the
+/// Python package's callables (`egoradar.bench(python_estimators=…)`). Like an external it
+/// sees only what a capture holds — the frame and its radar config — never the truth, and
+/// its answer has the external contract's fields ([`crate::external::ExternalEstimate`]).
+pub trait InProcessMethod: Send + Sync {
+    /// The method's name in rows and reports.
+    fn name(&self) -> &str;
+    /// One frame's estimate: `Ok(None)` when the method gives none for this frame, `Err` with
+    /// a one-line message when it failed on it (the frame's status; the run goes on).
+    fn estimate(
+        &self,
+        frame: &AdcFrame,
+        cfg: &RadarConfig,
+    ) -> Result<Option<crate::external::ExternalEstimate>, String>;
+}
+
+/// A shared [`InProcessMethod`] (cloneable with the options; `Debug` prints its name).
+#[derive(Clone)]
+pub struct InProcess(pub Arc<dyn InProcessMethod>);
+
+impl std::fmt::Debug for InProcess {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "InProcess({:?})", self.0.name())
+    }
+}
+
+/// The status of a frame on which an in-process method gave no estimate.
+pub const IN_PROCESS_NO_ESTIMATE: &str = "in-process: no estimate for this frame";
 
 /// A short name of a CFAR detector for reports: `CA-CFAR` or `OS-CFAR (rank 0.75)`.
 pub fn detector_name(kind: &egoradar_estimator::frontend::CfarKind) -> String {
@@ -300,9 +331,9 @@ pub fn run_world(
         let truth = world.frame_velocity(f);
         let mut input = FrameInput::new(&frame, &cfg);
         // What a capture holds once the frame is done: IMU samples up to its last chirp.
-        let (_, t_frame_end) = egoradar_estimator::methods::imu::frame_active_span_s(&cfg, f);
-        let n_imu = imu.partition_point(|s| s.t_s <= t_frame_end);
-        input = input.with_imu(&imu[..n_imu]);
+        input = input.with_imu(egoradar_estimator::methods::imu::imu_up_to_frame_end(
+            &cfg, f, &imu,
+        ));
         if let Ok(p) = &product {
             input = input.with_front_end(p);
         }
@@ -357,6 +388,28 @@ pub fn run_world(
                     }
                 }
                 Err(reason) => row.status = reason.to_string(),
+            }
+            rows.push(row);
+        }
+        for m in &opts.in_process {
+            let t_est = std::time::Instant::now();
+            let out = m.0.estimate(&frame, &cfg);
+            latency_s.push((m.0.name().to_string(), f, t_est.elapsed().as_secs_f64()));
+            let v = truth.velocity_radar_m_s;
+            let mut row = ResultRow::without_estimate(
+                scene_tag(entry, scene, &platform),
+                f,
+                input.t_s,
+                truth.speed_m_s(),
+                [v.x, v.y, v.z],
+                truth.heading_rad(),
+                m.0.name(),
+                snr_db,
+            );
+            match out {
+                Ok(Some(e)) => crate::external::set_estimate(&mut row, &e),
+                Ok(None) => row.status = IN_PROCESS_NO_ESTIMATE.into(),
+                Err(msg) => row.status = format!("in-process failed: {msg}"),
             }
             rows.push(row);
         }

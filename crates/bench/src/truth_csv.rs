@@ -20,8 +20,10 @@ inst_speed_m_s,inst_vx_m_s,inst_vy_m_s,inst_vz_m_s,inst_heading_rad";
 pub const TRUTH_CHIRPS_CSV_HEADER: &str = "frame,loop,chirp,t_s,speed_m_s,vx_m_s,vy_m_s,vz_m_s,\
 heading_rad,px_m,py_m,pz_m,qw,qx,qy,qz,wx_rad_s,wy_rad_s,wz_rad_s";
 
-/// Write one `truth.csv` row (no trailing newline handling beyond `writeln!`).
-pub fn write_frame_row<W: Write>(w: &mut W, ft: &FrameTruth) -> std::io::Result<()> {
+/// The values of one `truth.csv` row, in [`TRUTH_CSV_HEADER`]'s order (frame and chirp
+/// counts as exact integers in f64): the one source of the file's row and of the Python
+/// package's `truth["frame"]` arrays.
+pub fn frame_row_values(ft: &FrameTruth) -> [f64; 21] {
     let m = &ft.mean;
     let (v, vw, om) = (
         m.velocity_radar_m_s,
@@ -30,14 +32,12 @@ pub fn write_frame_row<W: Write>(w: &mut W, ft: &FrameTruth) -> std::io::Result<
     );
     let t = &ft.truth;
     let vi = t.velocity_radar_m_s;
-    writeln!(
-        w,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-        ft.frame,
+    [
+        ft.frame as f64,
         t.t_s,
         m.t_first_chirp_s,
         m.t_last_chirp_s,
-        m.chirps,
+        m.chirps as f64,
         m.speed_m_s(),
         v.x,
         v.y,
@@ -53,8 +53,25 @@ pub fn write_frame_row<W: Write>(w: &mut W, ft: &FrameTruth) -> std::io::Result<
         vi.x,
         vi.y,
         vi.z,
-        t.heading_rad
-    )
+        t.heading_rad,
+    ]
+}
+
+/// Write values as one CSV line, each in Rust's shortest round-trip form (an integral value
+/// prints without a fraction, so counts read as integers).
+fn write_values<W: Write>(w: &mut W, values: &[f64]) -> std::io::Result<()> {
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            w.write_all(b",")?;
+        }
+        write!(w, "{v}")?;
+    }
+    w.write_all(b"\n")
+}
+
+/// Write one `truth.csv` row.
+pub fn write_frame_row<W: Write>(w: &mut W, ft: &FrameTruth) -> std::io::Result<()> {
+    write_values(w, &frame_row_values(ft))
 }
 
 /// `world_from_radar` as a unit quaternion with `w ≥ 0` (the hemisphere is a convention:
@@ -65,21 +82,17 @@ pub fn canonical_quaternion(q: &UnitQuaternion<f64>) -> [f64; 4] {
     [s * c.w, s * c.x, s * c.y, s * c.z]
 }
 
-/// Write one `truth_chirps.csv` row.
-pub fn write_chirp_row<W: Write>(
-    w: &mut W,
-    frame: u64,
-    l: usize,
-    c: usize,
-    t: &Truth,
-) -> std::io::Result<()> {
+/// The values of one `truth_chirps.csv` row, in [`TRUTH_CHIRPS_CSV_HEADER`]'s order (frame,
+/// loop and chirp as exact integers in f64).
+pub fn chirp_row_values(frame: u64, l: usize, c: usize, t: &Truth) -> [f64; 19] {
     let v = t.velocity_radar_m_s;
     let p = t.position_m;
     let q = canonical_quaternion(&t.world_from_radar.rotation);
     let om = t.angular_velocity_radar_rad_s;
-    writeln!(
-        w,
-        "{frame},{l},{c},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+    [
+        frame as f64,
+        l as f64,
+        c as f64,
         t.t_s,
         t.speed_m_s,
         v.x,
@@ -95,8 +108,19 @@ pub fn write_chirp_row<W: Write>(
         q[3],
         om.x,
         om.y,
-        om.z
-    )
+        om.z,
+    ]
+}
+
+/// Write one `truth_chirps.csv` row.
+pub fn write_chirp_row<W: Write>(
+    w: &mut W,
+    frame: u64,
+    l: usize,
+    c: usize,
+    t: &Truth,
+) -> std::io::Result<()> {
+    write_values(w, &chirp_row_values(frame, l, c, t))
 }
 
 /// One row of `truth.csv`, as read back (SI units, radar frame unless named `world`).

@@ -139,6 +139,13 @@ impl SignalSettings {
     /// Every impairment off, no ADC rounding or clipping: the output is the exact sum of the
     /// echoes' beat signals (in counts, with the same radar-equation amplitudes).
     pub fn noiseless() -> Self {
+        SignalSettings::default().without_impairments()
+    }
+
+    /// These settings with every impairment off and no ADC rounding or clipping, keeping the
+    /// radar-equation figures (power, antenna gains and beams, full scale) and the synthesis
+    /// path: the exact sum of the echoes' beat signals a scene's own radar would see.
+    pub fn without_impairments(&self) -> Self {
         SignalSettings {
             thermal_noise: false,
             phase_noise: false,
@@ -148,7 +155,7 @@ impl SignalSettings {
             iq_phase_imbalance_deg: 0.0,
             hpf: false,
             adc: false,
-            ..SignalSettings::default()
+            ..self.clone()
         }
     }
 

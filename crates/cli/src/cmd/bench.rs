@@ -5,8 +5,9 @@
 use crate::fail::bad_input;
 use clap::{Args, Subcommand};
 use egoradar_bench::external::{ExternalOptions, run_suite_with_externals};
-use egoradar_bench::output::{Extras, RunMeta, merge, write_outputs, write_outputs_with};
+use egoradar_bench::output::{Extras, merge, write_outputs, write_outputs_with};
 use egoradar_bench::run::{Progress, RunOptions};
+use egoradar_bench::session::{Collected, RunPlan, check_suite, collect};
 use egoradar_bench::staging::StagedDir;
 use egoradar_bench::suite::{SuiteEntry, embedded_suite, folder_suite, shard};
 use egoradar_estimator::METHOD_NAMES;
@@ -174,58 +175,22 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     // A scene that fails the one scene validation (`scene check`'s: schema, limits, no frame,
     // a path past v_max — with the seed the run will use) is bad input (exit 2) and stops the
     // bench before anything is written, in every shard alike; a scene that passes but fails
-    // to run is reported (exit 1).
-    type Ident = (String, String, String, String);
-    let checked: Vec<Result<(egoradar_radar::VelocityAxis, Ident), String>> = pool.install(|| {
-        use rayon::prelude::*;
-        entries
-            .par_iter()
-            .map(|e| {
-                let s = egoradar_bench::run::load(e).map_err(|f| f.msg())?;
-                let seed = r.seed.unwrap_or(s.spec.seed);
-                egoradar_bench::run::build_checked(e, &s, seed).map_err(|f| f.msg())?;
-                let ident = (
-                    e.name.clone(),
-                    s.spec.meta.category.clone(),
-                    s.spec.meta.label.clone(),
-                    egoradar_bench::run::platform_name(&s),
-                );
-                Ok((s.radar.velocity_axis(), ident))
-            })
-            .collect()
-    });
-    // Each scene's band edges and v_max from its own radar (λ_eff, as every estimator uses);
-    // the run-wide figures are the first scene's, kept for readers of older outputs.
-    let (mut bin, mut v_max) = (None, None);
-    let mut idents = Vec::new();
-    let mut radar_by_scene = std::collections::BTreeMap::new();
-    for c in checked {
-        let (axis, ident) = c.map_err(bad_input)?;
-        bin.get_or_insert(axis.bin_m_s);
-        v_max.get_or_insert(axis.max_m_s);
-        radar_by_scene.insert(
-            ident.0.clone(),
-            egoradar_bench::output::SceneAxis {
-                doppler_bin_m_s: axis.bin_m_s,
-                v_max_m_s: axis.max_m_s,
-            },
-        );
-        idents.push(ident);
-    }
+    // to run is reported (exit 1). Each scene's band edges and v_max come from its own radar
+    // (λ_eff, as every estimator uses).
+    let check = pool
+        .install(|| check_suite(&entries, r.seed))
+        .map_err(|f| bad_input(f.msg()))?;
+    let idents = check.idents.clone();
     let all_methods: Vec<String> = methods.iter().cloned().chain(ext.names()).collect();
-    let pre_meta = RunMeta {
-        suite: suite.clone(),
+    let plan = RunPlan {
+        suite,
         seed: r.seed,
         max_frames: r.frames,
         methods: all_methods.clone(),
-        scenes: Vec::new(),
-        failures: Vec::new(),
-        doppler_bin_m_s: bin.unwrap_or(f64::NAN),
-        radar_by_scene: radar_by_scene.clone(),
         detector: egoradar_bench::run::detector_name(&r.cfar.front_end().cfar.kind),
-        v_max_m_s: v_max,
         shard: shard_spec,
     };
+    let pre_meta = check.meta(&plan, Vec::new(), Vec::new());
     // The limits file and the baseline are checked before anything runs.
     let limits = match &r.gate.limits {
         Some(p) => Some(super::gate::load_limits(
@@ -253,6 +218,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         max_frames: r.frames,
         rerun_dir: r.rerun.clone(),
         front_end: r.cfar.front_end(),
+        ..Default::default()
     };
     // The total is known before anything runs: every scene's frames × the built-in methods,
     // plus one capture frame per scene frame when there are externals.
@@ -282,40 +248,16 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         })
     });
     progress.finish();
-    let mut rows = Vec::new();
-    let mut scenes = Vec::new();
-    let mut failures = Vec::new();
-    let mut latency = egoradar_bench::limits::Latencies::new();
-    for (e, res) in entries.iter().zip(results) {
-        match res {
-            Ok(run) => {
-                for (m, f, s) in run.latency_s {
-                    latency.insert((run.scene.clone(), f, m), s);
-                }
-                scenes.push(run.scene);
-                rows.extend(run.rows);
-            }
-            Err(f) => {
-                crate::note!("egoradar: bench: {f}");
-                failures.push((e.name.clone(), f.msg()));
-            }
-        }
-    }
-    scenes.sort();
-    failures.sort();
-    let meta = RunMeta {
-        suite,
-        seed: r.seed,
-        max_frames: r.frames,
-        methods: methods.into_iter().chain(ext.names()).collect(),
+    let Collected {
+        mut rows,
         scenes,
         failures,
-        doppler_bin_m_s: bin.unwrap_or(f64::NAN),
-        radar_by_scene,
-        detector: egoradar_bench::run::detector_name(&opts.front_end.cfar.kind),
-        v_max_m_s: v_max,
-        shard: shard_spec,
-    };
+        latency,
+    } = collect(&entries, results);
+    for (scene, msg) in &failures {
+        crate::note!("egoradar: bench: {scene}: {msg}");
+    }
+    let meta = check.meta(&plan, scenes, failures);
     let gated = limits.is_some() || baseline.is_some();
     let verdict = gated.then(|| {
         super::gate::verdict(

@@ -386,10 +386,11 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
         let prod = fe.process(&frame).ok();
         let base = FrameInput::new(&frame, &cfg).with_heading_prior(prior);
         let t_s = base.t_s;
-        let (_, t_frame_end) =
-            egoradar_estimator::methods::imu::frame_active_span_s(&cfg, frame.index);
-        let n_imu = imu.partition_point(|s| s.t_s <= t_frame_end);
-        let mut input = base.with_imu(&imu[..n_imu]);
+        let mut input = base.with_imu(egoradar_estimator::methods::imu::imu_up_to_frame_end(
+            &cfg,
+            frame.index,
+            &imu,
+        ));
         input.front = prod.as_ref();
         let mut recorded = Vec::new();
         for (mi, est) in ests.iter_mut().enumerate() {

@@ -152,6 +152,7 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
         max_frames: None,
         rerun_dir: None,
         front_end: a.cfar.front_end(),
+        ..Default::default()
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(a.jobs.unwrap_or(0))

@@ -251,6 +251,18 @@ pub fn frame_active_span_s(cfg: &RadarConfig, index: u64) -> (f64, f64) {
     (t0, t0 + cfg.frame_active_time_s())
 }
 
+/// The IMU samples a capture holds once frame `index` is done: those up to the end of its
+/// last chirp (`imu` sorted by time). The bench, `estimate` and the Python package give
+/// estimators this window.
+pub fn imu_up_to_frame_end<'a>(
+    cfg: &RadarConfig,
+    index: u64,
+    imu: &'a [egoradar_radar::ImuSample],
+) -> &'a [egoradar_radar::ImuSample] {
+    let (_, t_end) = frame_active_span_s(cfg, index);
+    &imu[..imu.partition_point(|s| s.t_s <= t_end)]
+}
+
 impl SpeedEstimator for ImuIntegration {
     fn name(&self) -> &'static str {
         "imu"

@@ -18,6 +18,7 @@
 
 mod detect;
 mod error;
+mod figures;
 mod parse;
 mod types;
 mod write;
