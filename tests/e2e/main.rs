@@ -6,6 +6,7 @@ mod config;
 mod convert;
 mod docs;
 mod estimate;
+mod golden;
 mod interrupt;
 mod scene;
 mod stress;

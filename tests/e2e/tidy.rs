@@ -61,6 +61,23 @@ const UNUSED_ALLOWED: &[(&str, &str, &str)] = &[
         "rand",
         "feature unification with the test build",
     ),
+    // crates/python/Cargo.toml: the same three, so that maturin's build of the extension
+    // module alone reuses the binary's artifacts.
+    (
+        "egoradar-python",
+        "getrandom",
+        "feature unification with the binary's build",
+    ),
+    (
+        "egoradar-python",
+        "regex-syntax",
+        "feature unification with the binary's build",
+    ),
+    (
+        "egoradar-python",
+        "rand",
+        "feature unification with the binary's build",
+    ),
 ];
 
 /// Library files outside `cli` that may use `std::process` (never `process::exit`): (crate,
@@ -816,7 +833,7 @@ fn tidy_the_workspace_follows_its_architecture() {
     let meta_root = PathBuf::from(meta["workspace_root"].as_str().unwrap());
     let crates = crates(&meta, &meta_root);
     let names: Vec<&str> = crates.iter().map(|c| c.name.as_str()).collect();
-    assert_eq!(names.len(), 7, "{names:?}");
+    assert_eq!(names.len(), 8, "{names:?}");
     let sources = read_sources(&meta, &meta_root);
     assert!(
         sources.values().all(|f| f.len() >= 2),

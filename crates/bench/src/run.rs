@@ -342,6 +342,22 @@ pub fn run_world(
             s.sort_by(f64::total_cmp);
             crate::metrics::percentile_sorted(&s, 0.5)
         });
+        // Every method's row on this frame starts the same: the scene, the frame-mean truth,
+        // the detection SNR; the estimate or the reason for none is filled in after.
+        let t_s = input.t_s;
+        let new_row = |method: &str| {
+            let v = truth.velocity_radar_m_s;
+            ResultRow::without_estimate(
+                scene_tag(entry, scene, &platform),
+                f,
+                t_s,
+                truth.speed_m_s(),
+                [v.x, v.y, v.z],
+                truth.heading_rad(),
+                method,
+                snr_db,
+            )
+        };
         let mut outs = Vec::new();
         for est in estimators.iter_mut() {
             let t_est = std::time::Instant::now();
@@ -357,17 +373,7 @@ pub fn run_world(
             if recorder.is_some() {
                 outs.push((est.name().to_string(), out.clone()));
             }
-            let v = truth.velocity_radar_m_s;
-            let mut row = ResultRow::without_estimate(
-                scene_tag(entry, scene, &platform),
-                f,
-                input.t_s,
-                truth.speed_m_s(),
-                [v.x, v.y, v.z],
-                truth.heading_rad(),
-                est.name(),
-                snr_db,
-            );
+            let mut row = new_row(est.name());
             match out {
                 Ok(e) => {
                     row.speed_m_s = Some(e.speed_m_s);
@@ -381,6 +387,7 @@ pub fn run_world(
                     row.n_static = Some(e.n_static as u32);
                     row.status = "ok".into();
                     if let (Ok(p), false) = (&product, e.diagnostics.labels.is_empty()) {
+                        let v = truth.velocity_radar_m_s;
                         let vt = [v.x, v.y, v.z];
                         let model = e.velocity_model(input.heading_prior_rad);
                         row.crb_speed_m_s =
@@ -395,17 +402,7 @@ pub fn run_world(
             let t_est = std::time::Instant::now();
             let out = m.0.estimate(&frame, &cfg);
             latency_s.push((m.0.name().to_string(), f, t_est.elapsed().as_secs_f64()));
-            let v = truth.velocity_radar_m_s;
-            let mut row = ResultRow::without_estimate(
-                scene_tag(entry, scene, &platform),
-                f,
-                input.t_s,
-                truth.speed_m_s(),
-                [v.x, v.y, v.z],
-                truth.heading_rad(),
-                m.0.name(),
-                snr_db,
-            );
+            let mut row = new_row(m.0.name());
             match out {
                 Ok(Some(e)) => crate::external::set_estimate(&mut row, &e),
                 Ok(None) => row.status = IN_PROCESS_NO_ESTIMATE.into(),

@@ -24,4 +24,6 @@ pub use estimate::{
     Velocity, frame_mid_time_s,
 };
 pub use frontend::{FrontEnd, FrontEndConfig, FrontEndProduct, Point};
-pub use registry::{METHOD_NAMES, UnknownMethod, make_estimator};
+pub use registry::{
+    METHOD_NAMES, MethodListError, UnknownMethod, make_estimator, parse_method_list,
+};

@@ -42,3 +42,71 @@ pub fn make_estimator(name: &str, seed: u64) -> Result<Box<dyn SpeedEstimator>, 
         }),
     }
 }
+
+/// A method list that names no method or an unknown one ([`parse_method_list`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MethodListError {
+    /// A name that is not in [`METHOD_NAMES`].
+    #[error("unknown method '{0}' (known: {known}, all)", known = METHOD_NAMES.join(", "))]
+    Unknown(String),
+    /// Nothing but separators.
+    #[error("no method given")]
+    Empty,
+}
+
+/// The methods of a list as users give it (`--method`, `--methods`, the Python package):
+/// `all`, or names separated by commas (blanks around them ignored), each in
+/// [`METHOD_NAMES`], in the order given, a repeated name once.
+pub fn parse_method_list<'a>(
+    names: impl IntoIterator<Item = &'a str>,
+) -> Result<Vec<&'static str>, MethodListError> {
+    let mut v: Vec<&'static str> = Vec::new();
+    for item in names {
+        for name in item.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+            if name == "all" {
+                for m in METHOD_NAMES {
+                    if !v.contains(m) {
+                        v.push(m);
+                    }
+                }
+                continue;
+            }
+            match METHOD_NAMES.iter().find(|&&m| m == name) {
+                Some(m) if !v.contains(m) => v.push(m),
+                Some(_) => {}
+                None => return Err(MethodListError::Unknown(name.to_string())),
+            }
+        }
+    }
+    if v.is_empty() {
+        return Err(MethodListError::Empty);
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn method_lists() {
+        assert_eq!(parse_method_list(["all"]).unwrap(), METHOD_NAMES);
+        assert_eq!(
+            parse_method_list([" kellner , radartrack,kellner"]).unwrap(),
+            ["kellner", "radartrack"]
+        );
+        assert_eq!(
+            parse_method_list(["imu", "radartrack,imu"]).unwrap(),
+            ["imu", "radartrack"]
+        );
+        assert_eq!(parse_method_list([" , "]), Err(MethodListError::Empty));
+        let e = parse_method_list(["radartrack,nope"]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "unknown method 'nope' (known: {}, all)",
+                METHOD_NAMES.join(", ")
+            )
+        );
+    }
+}

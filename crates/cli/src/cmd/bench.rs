@@ -10,7 +10,6 @@ use egoradar_bench::run::{Progress, RunOptions};
 use egoradar_bench::session::{Collected, RunPlan, check_suite, collect};
 use egoradar_bench::staging::StagedDir;
 use egoradar_bench::suite::{SuiteEntry, embedded_suite, folder_suite, shard};
-use egoradar_estimator::METHOD_NAMES;
 use std::path::PathBuf;
 
 /// Arguments of `bench`.
@@ -99,26 +98,9 @@ pub struct RunArgs {
 
 /// Parse `all` or a comma-separated list against the registry.
 pub fn parse_methods(s: &str) -> anyhow::Result<Vec<String>> {
-    if s == "all" {
-        return Ok(METHOD_NAMES.iter().map(|m| m.to_string()).collect());
-    }
-    let v: Vec<String> = s
-        .split(',')
-        .map(|m| m.trim().to_string())
-        .filter(|m| !m.is_empty())
-        .collect();
-    for m in &v {
-        if !METHOD_NAMES.contains(&m.as_str()) {
-            return Err(bad_input(format!(
-                "--methods: unknown method '{m}' (known: {})",
-                METHOD_NAMES.join(", ")
-            )));
-        }
-    }
-    if v.is_empty() {
-        return Err(bad_input("--methods: no method given"));
-    }
-    Ok(v)
+    egoradar_estimator::parse_method_list([s])
+        .map(|v| v.into_iter().map(String::from).collect())
+        .map_err(|e| bad_input(format!("--methods: {e}")))
 }
 
 fn parse_shard(s: &str) -> anyhow::Result<(usize, usize)> {

@@ -16,7 +16,7 @@ use clap::Args;
 use egoradar_bench::capture::Staged;
 use egoradar_bench::record::RunRecorder;
 use egoradar_bench::truth_csv::{TruthRow, read_truth_csv};
-use egoradar_estimator::{FrameInput, FrontEnd, METHOD_NAMES, SpeedEstimator, make_estimator};
+use egoradar_estimator::{FrameInput, FrontEnd, SpeedEstimator, make_estimator};
 use egoradar_radar::imu::read_imu_csv;
 use egoradar_radar::{
     AdcFrame, BinLayout, BinReader, ImuSample, OffsetBinaryCheck, PacketFrames, RadarConfig,
@@ -90,23 +90,7 @@ fn read_truth(path: &Path) -> anyhow::Result<BTreeMap<u64, TruthRow>> {
 }
 
 fn method_list(spec: &str) -> anyhow::Result<Vec<&'static str>> {
-    if spec.trim() == "all" {
-        return Ok(METHOD_NAMES.to_vec());
-    }
-    let mut v = Vec::new();
-    for name in spec.split(',').map(str::trim) {
-        match METHOD_NAMES.iter().find(|&&m| m == name) {
-            Some(&m) if !v.contains(&m) => v.push(m),
-            Some(_) => {}
-            None => {
-                return Err(bad_input(format!(
-                    "--method: unknown method '{name}' (known: {}, all)",
-                    METHOD_NAMES.join(", ")
-                )));
-            }
-        }
-    }
-    Ok(v)
+    egoradar_estimator::parse_method_list([spec]).map_err(|e| bad_input(format!("--method: {e}")))
 }
 
 /// `v` with six decimals, never `-0.000000` (a tiny negative rounds to plain zero).
