@@ -187,11 +187,26 @@ fn a_two_frame_capture_is_byte_for_byte_the_golden_one() {
         &runs[0],
         &runs[1],
         &[
-            ("adc_data.bin", "570ee40568a66b171cf798696b7b327172c0e3add1a1f61b8ce378e490ee20ef"),
-            ("radar.cfg", "e7e439725ecc64898efc233ada5140461ed1da16f1820352fce07ee00c4940e5"),
-            ("truth.csv", "3b09025f3345d8cbdfabc720ea6a6baf25d2eaf6146308781786b0b8039f85e6"),
-            ("truth_chirps.csv", "7b2be9df2603f3a21bc86fbcceb5386033e72d61d5402dbd4b33249d8620bf2a"),
-            ("imu.csv", "984782fb1a5dd0ffd7b4838314699b2dcc0ce90cae2e0bfacacb71d0ae15062b"),
+            (
+                "adc_data.bin",
+                "570ee40568a66b171cf798696b7b327172c0e3add1a1f61b8ce378e490ee20ef",
+            ),
+            (
+                "radar.cfg",
+                "e7e439725ecc64898efc233ada5140461ed1da16f1820352fce07ee00c4940e5",
+            ),
+            (
+                "truth.csv",
+                "3b09025f3345d8cbdfabc720ea6a6baf25d2eaf6146308781786b0b8039f85e6",
+            ),
+            (
+                "truth_chirps.csv",
+                "7b2be9df2603f3a21bc86fbcceb5386033e72d61d5402dbd4b33249d8620bf2a",
+            ),
+            (
+                "imu.csv",
+                "984782fb1a5dd0ffd7b4838314699b2dcc0ce90cae2e0bfacacb71d0ae15062b",
+            ),
         ],
     );
 }
@@ -243,10 +258,22 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &runs[0],
         &runs[1],
         &[
-            ("results.csv", "334ef9c03fb1a40babf26f4eb4168360647626a0672f6aa54aa2ffa1876af5e1"),
-            ("results.json", "5da0216bcd4da345ad26ace0b6c96e168c7365f2ab01b3f8f966b9cdd2733097"),
-            ("report.md", "94a0e5ed6b45dd62ba1e3d93421c338e0bb9cae6393798f90d7e201378a0a8b4"),
-            ("run.json", "74a8596f036e5a719335ed8da79b0b56dde4993fe0279621e60c44e634b716ef"),
+            (
+                "results.csv",
+                "334ef9c03fb1a40babf26f4eb4168360647626a0672f6aa54aa2ffa1876af5e1",
+            ),
+            (
+                "results.json",
+                "5da0216bcd4da345ad26ace0b6c96e168c7365f2ab01b3f8f966b9cdd2733097",
+            ),
+            (
+                "report.md",
+                "94a0e5ed6b45dd62ba1e3d93421c338e0bb9cae6393798f90d7e201378a0a8b4",
+            ),
+            (
+                "run.json",
+                "74a8596f036e5a719335ed8da79b0b56dde4993fe0279621e60c44e634b716ef",
+            ),
         ],
     );
 }
