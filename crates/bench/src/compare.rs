@@ -284,7 +284,7 @@ mod tests {
                 // A small frame-dependent error, then the whole estimate scaled.
                 let est = truth + 0.0005 * ((f as f64) * 1.7).sin();
                 r.speed_m_s = Some(est * scale);
-                r.status = "ok".into();
+                r.status = crate::results::RowStatus::Ok;
                 r
             })
             .collect()

@@ -593,41 +593,22 @@ fn rows_of(
     let platform = run::platform_name(scene);
     (0..frames)
         .map(|f| {
-            let truth = world.frame_velocity(f);
-            let v = truth.velocity_radar_m_s;
-            let mut row = ResultRow::without_estimate(
+            let row = ResultRow::new(
                 run::scene_tag(entry, scene, &platform),
-                f,
+                &world.frame_velocity(f),
                 frame_mid_time_s(cfg, f),
-                truth.speed_m_s(),
-                [v.x, v.y, v.z],
-                truth.heading_rad(),
                 name,
                 builtin.iter().find(|r| r.frame == f).and_then(|r| r.snr_db),
             );
             match outcome {
-                Err(e) => row.status = e.to_string(),
+                Err(e) => row.with_reason(e),
                 Ok(map) => match map.get(&f) {
-                    None => row.status = NO_ESTIMATE.into(),
-                    Some(e) => set_estimate(&mut row, e),
+                    None => row.with_reason(NO_ESTIMATE),
+                    Some(e) => row.with_external(e),
                 },
             }
-            row
         })
         .collect()
-}
-
-/// Fill a row with an estimate in the external contract's fields (externals and in-process
-/// methods): speed, σ when given, velocity and its heading when given, status `ok`.
-pub fn set_estimate(row: &mut ResultRow, e: &ExternalEstimate) {
-    row.speed_m_s = Some(e.speed_m_s);
-    row.sigma_speed_m_s = e.sigma_speed_m_s;
-    if let Some([x, y, z]) = e.velocity_m_s {
-        (row.vx_m_s, row.vy_m_s, row.vz_m_s) = (Some(x), Some(y), Some(z));
-        // α from boresight (+y) toward +x (docs/PHYSICS.md §1).
-        row.heading_rad = Some(x.atan2(y));
-    }
-    row.status = "ok".into();
 }
 
 /// Run one scene: the built-in methods, then every external in order on one capture.

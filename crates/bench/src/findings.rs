@@ -309,7 +309,11 @@ mod tests {
                     None,
                 );
                 r.speed_m_s = err(f).map(|e| 1.0 + e);
-                r.status = if r.speed_m_s.is_some() { "ok" } else { "no" }.into();
+                r.status = if r.speed_m_s.is_some() {
+                    crate::results::RowStatus::Ok
+                } else {
+                    crate::results::RowStatus::NoEstimate("no".into())
+                };
                 r
             })
             .collect()

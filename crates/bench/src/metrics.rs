@@ -142,7 +142,7 @@ pub fn implausible_ok<'a>(
     v_max_of: &dyn Fn(&ResultRow) -> Option<f64>,
 ) -> Vec<&'a ResultRow> {
     rows.iter()
-        .filter(|r| r.status == "ok")
+        .filter(|r| r.status.is_ok())
         .filter(|r| {
             let above = matches!((r.speed_m_s, v_max_of(r)), (Some(s), Some(v)) if s > v);
             let far = matches!(
@@ -188,7 +188,7 @@ mod tests {
         r.vz_m_s = vz.then_some(0.0);
         r.sigma_speed_m_s = Some(sigma);
         r.crb_speed_m_s = Some(sigma);
-        r.status = "ok".into();
+        r.status = crate::results::RowStatus::Ok;
         r
     }
 

@@ -562,7 +562,7 @@ pub fn summary_table(rows: &[ResultRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::results::SceneTag;
+    use crate::results::{RowStatus, SceneTag};
 
     fn speed_row(scene: &str, truth: f64) -> ResultRow {
         let tag = SceneTag {
@@ -574,7 +574,7 @@ mod tests {
         let mut r =
             ResultRow::without_estimate(tag, 0, 0.05, truth, [0.0, truth, 0.0], 0.0, "m", None);
         r.speed_m_s = Some(truth + 0.01);
-        r.status = "ok".into();
+        r.status = RowStatus::Ok;
         r
     }
 

@@ -43,7 +43,7 @@ pub fn intro(paper: bool, rows: &[ResultRow]) -> String {
 /// SNR over the estimated frames, and what a ratio far above 1 means (the bound holds thermal
 /// noise only: `docs/CRB.md`). Empty when no row has a bound.
 fn bound_reading(rows: &[ResultRow]) -> String {
-    let ok: Vec<&ResultRow> = rows.iter().filter(|r| r.status == "ok").collect();
+    let ok: Vec<&ResultRow> = rows.iter().filter(|r| r.status.is_ok()).collect();
     let mut crb: Vec<f64> = ok
         .iter()
         .filter_map(|r| r.crb_speed_m_s)

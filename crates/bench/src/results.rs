@@ -48,7 +48,7 @@ pub struct ResultRow {
     /// Static points the method used.
     pub n_static: Option<u32>,
     /// `ok`, or why there is no estimate.
-    pub status: String,
+    pub status: RowStatus,
     /// Cramér–Rao bound on the speed for this frame (m/s), when computable.
     pub crb_speed_m_s: Option<f64>,
     /// The method's own standard deviation of its speed (m/s), when it gives one
@@ -57,6 +57,63 @@ pub struct ResultRow {
     pub sigma_speed_m_s: Option<f64>,
     /// Median per-point SNR of the frame's detections (dB), when any.
     pub snr_db: Option<f64>,
+}
+
+/// A row's outcome: an estimate, or why there is none. Serialised as the one string
+/// `results.csv` and `results.json` have always held: `ok`, or the reason (empty only while a
+/// row is being built).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum RowStatus {
+    /// Not filled in yet.
+    #[default]
+    Pending,
+    /// The method gave an estimate.
+    Ok,
+    /// No estimate, and why: a method's `NoEstimate`, or an external's or in-process
+    /// method's failure, as one line.
+    NoEstimate(String),
+}
+
+impl RowStatus {
+    /// `true` for an estimate.
+    pub fn is_ok(&self) -> bool {
+        matches!(self, RowStatus::Ok)
+    }
+    /// The serialised form: `""`, `"ok"` or the reason.
+    pub fn as_str(&self) -> &str {
+        match self {
+            RowStatus::Pending => "",
+            RowStatus::Ok => "ok",
+            RowStatus::NoEstimate(why) => why,
+        }
+    }
+    /// Read the serialised form back.
+    pub fn from_text(s: &str) -> RowStatus {
+        match s {
+            "" => RowStatus::Pending,
+            "ok" => RowStatus::Ok,
+            why => RowStatus::NoEstimate(why.to_string()),
+        }
+    }
+}
+
+impl std::fmt::Display for RowStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl Serialize for RowStatus {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for RowStatus {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<RowStatus, D::Error> {
+        let s = String::deserialize(d)?;
+        Ok(RowStatus::from_text(&s))
+    }
 }
 
 /// What every row of one scene shares: its identity and grouping.
@@ -105,11 +162,71 @@ impl ResultRow {
             vz_m_s: None,
             heading_rad: None,
             n_static: None,
-            status: String::new(),
+            status: RowStatus::Pending,
             crb_speed_m_s: None,
             sigma_speed_m_s: None,
             snr_db,
         }
+    }
+
+    /// A row of `method` on frame `truth.frame` (its time `t_s`, its median detection SNR),
+    /// scored against the frame-mean velocity `truth` (the estimand, radar frame), no estimate
+    /// yet: build it up with [`Self::with_estimate`], [`Self::with_external`] or
+    /// [`Self::with_reason`].
+    pub fn new(
+        tag: SceneTag<'_>,
+        truth: &egoradar_scene::FrameVelocity,
+        t_s: f64,
+        method: &str,
+        snr_db: Option<f64>,
+    ) -> ResultRow {
+        let v = truth.velocity_radar_m_s;
+        ResultRow::without_estimate(
+            tag,
+            truth.frame,
+            t_s,
+            truth.speed_m_s(),
+            [v.x, v.y, v.z],
+            truth.heading_rad(),
+            method,
+            snr_db,
+        )
+    }
+
+    /// The row with a built-in method's estimate: speed, σ, velocity (v_z only when
+    /// observed), heading, static points, status `ok`.
+    pub fn with_estimate(mut self, e: &egoradar_estimator::Estimate) -> ResultRow {
+        self.speed_m_s = Some(e.speed_m_s);
+        self.sigma_speed_m_s = Some(e.sigma_speed_m_s);
+        if let Some(v) = e.velocity {
+            self.vx_m_s = Some(v.x_m_s);
+            self.vy_m_s = Some(v.y_m_s);
+            self.vz_m_s = v.z_m_s;
+        }
+        self.heading_rad = e.heading_rad;
+        self.n_static = Some(e.n_static as u32);
+        self.status = RowStatus::Ok;
+        self
+    }
+
+    /// The row with an estimate in the external contract's fields (externals and in-process
+    /// methods): speed, σ when given, velocity and its heading when given, status `ok`.
+    pub fn with_external(mut self, e: &crate::external::ExternalEstimate) -> ResultRow {
+        self.speed_m_s = Some(e.speed_m_s);
+        self.sigma_speed_m_s = e.sigma_speed_m_s;
+        if let Some([x, y, z]) = e.velocity_m_s {
+            (self.vx_m_s, self.vy_m_s, self.vz_m_s) = (Some(x), Some(y), Some(z));
+            // α from boresight (+y) toward +x (docs/PHYSICS.md §1).
+            self.heading_rad = Some(x.atan2(y));
+        }
+        self.status = RowStatus::Ok;
+        self
+    }
+
+    /// The row without an estimate, and why (one line).
+    pub fn with_reason(mut self, why: impl std::fmt::Display) -> ResultRow {
+        self.status = RowStatus::NoEstimate(why.to_string());
+        self
     }
 
     /// Absolute speed error against the 3-D frame-mean truth, `| speed − |v̄| |` (m/s), when
@@ -251,9 +368,9 @@ mod tests {
             heading_rad: None,
             n_static: est.map(|_| 3),
             status: if est.is_some() {
-                "ok".into()
+                RowStatus::Ok
             } else {
-                "too few static points".into()
+                RowStatus::NoEstimate("too few static points".into())
             },
             crb_speed_m_s: Some(1e-4),
             sigma_speed_m_s: est.map(|_| 2e-4),

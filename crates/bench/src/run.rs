@@ -306,7 +306,7 @@ pub fn run_world(
         }
         None => None,
     };
-    let t_end = cfg.frame_period_s() * frames as f64 + cfg.frame.trigger_delay_ms * 1e-3;
+    let t_end = cfg.frame_period_s() * frames as f64 + cfg.frame().trigger_delay_ms * 1e-3;
     let imu: Vec<ImuSample> = world.imu_samples(0.0, t_end);
     let mut frame = AdcFrame::zeros(0, FrameShape::from(&cfg));
     let platform = platform_name(scene);
@@ -346,14 +346,10 @@ pub fn run_world(
         // the detection SNR; the estimate or the reason for none is filled in after.
         let t_s = input.t_s;
         let new_row = |method: &str| {
-            let v = truth.velocity_radar_m_s;
-            ResultRow::without_estimate(
+            ResultRow::new(
                 scene_tag(entry, scene, &platform),
-                f,
+                &truth,
                 t_s,
-                truth.speed_m_s(),
-                [v.x, v.y, v.z],
-                truth.heading_rad(),
                 method,
                 snr_db,
             )
@@ -373,19 +369,10 @@ pub fn run_world(
             if recorder.is_some() {
                 outs.push((est.name().to_string(), out.clone()));
             }
-            let mut row = new_row(est.name());
-            match out {
+            let row = new_row(est.name());
+            let row = match out {
                 Ok(e) => {
-                    row.speed_m_s = Some(e.speed_m_s);
-                    row.sigma_speed_m_s = Some(e.sigma_speed_m_s);
-                    if let Some(v) = e.velocity {
-                        row.vx_m_s = Some(v.x_m_s);
-                        row.vy_m_s = Some(v.y_m_s);
-                        row.vz_m_s = v.z_m_s;
-                    }
-                    row.heading_rad = e.heading_rad;
-                    row.n_static = Some(e.n_static as u32);
-                    row.status = "ok".into();
+                    let mut row = row.with_estimate(&e);
                     if let (Ok(p), false) = (&product, e.diagnostics.labels.is_empty()) {
                         let v = truth.velocity_radar_m_s;
                         let vt = [v.x, v.y, v.z];
@@ -393,22 +380,22 @@ pub fn run_world(
                         row.crb_speed_m_s =
                             frame_crb(p, &e.diagnostics.labels, vt, model).speed_m_s;
                     }
+                    row
                 }
-                Err(reason) => row.status = reason.to_string(),
-            }
+                Err(reason) => row.with_reason(reason),
+            };
             rows.push(row);
         }
         for m in &opts.in_process {
             let t_est = std::time::Instant::now();
             let out = m.0.estimate(&frame, &cfg);
             latency_s.push((m.0.name().to_string(), f, t_est.elapsed().as_secs_f64()));
-            let mut row = new_row(m.0.name());
-            match out {
-                Ok(Some(e)) => crate::external::set_estimate(&mut row, &e),
-                Ok(None) => row.status = IN_PROCESS_NO_ESTIMATE.into(),
-                Err(msg) => row.status = format!("in-process failed: {msg}"),
-            }
-            rows.push(row);
+            let row = new_row(m.0.name());
+            rows.push(match out {
+                Ok(Some(e)) => row.with_external(&e),
+                Ok(None) => row.with_reason(IN_PROCESS_NO_ESTIMATE),
+                Err(msg) => row.with_reason(format_args!("in-process failed: {msg}")),
+            });
         }
         if let Some(r) = recorder.as_mut() {
             r.log_frame(

@@ -324,9 +324,9 @@ mod tests {
                 );
                 r.speed_m_s = e.map(|e| truth + e);
                 r.status = if e.is_some() {
-                    "ok".into()
+                    crate::results::RowStatus::Ok
                 } else {
-                    "no".into()
+                    crate::results::RowStatus::NoEstimate("no".into())
                 };
                 r
             })

@@ -19,7 +19,7 @@ fn imu_on(name: &str) -> (usize, usize, f64, f64) {
     let errs: Vec<f64> = run.rows.iter().filter_map(|r| r.abs_error_m_s()).collect();
     for r in run.rows.iter().filter(|r| r.speed_m_s.is_none()) {
         assert!(
-            r.status.starts_with("imu aligning"),
+            r.status.as_str().starts_with("imu aligning"),
             "frame {}: {}",
             r.frame,
             r.status

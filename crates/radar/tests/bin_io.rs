@@ -301,7 +301,7 @@ proptest! {
         let mut layout = BinLayout::from_cfg(&cfg).unwrap();
         if interleaved { layout.grouping = WordGrouping::SampleInterleaved; }
         let sh = FrameShape::from(&cfg);
-        let (min, max) = (cfg.adc.bits.min_count() as i64, cfg.adc.bits.max_count() as i64);
+        let (min, max) = (cfg.adc().bits.min_count() as i64, cfg.adc().bits.max_count() as i64);
         let span = (max - min + 1) as u64;
         let mut x = seed;
         let mut next = || { x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407); (min + ((x >> 16) % span) as i64) as f32 };

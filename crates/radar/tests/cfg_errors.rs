@@ -49,8 +49,8 @@ fn check(e: &CfgError, line: usize, command: &str, field: &str) {
 #[test]
 fn base_is_valid() {
     let cfg: RadarConfig = BASE.join("\n").parse().unwrap();
-    assert_eq!(cfg.line_of.profiles, vec![8]);
-    assert_eq!(cfg.line_of.frame, 12);
+    assert_eq!(cfg.line_of().profiles, vec![8]);
+    assert_eq!(cfg.line_of().frame, 12);
 }
 
 #[test]

@@ -155,7 +155,7 @@ fn every_real_cfg_has_its_expected_outcome() {
         match (RadarConfig::from_file(&p), want) {
             (Result::Ok(cfg), Ok(board, why)) => {
                 assert_eq!(cfg.board(), *board, "{name}");
-                let ev = cfg.device.evidence.to_string();
+                let ev = cfg.device().evidence.to_string();
                 assert!(ev.contains(why), "{name}: {ev}");
                 let again: RadarConfig = cfg.to_cfg_string().parse().unwrap();
                 assert_eq!(again, cfg, "{name} round-trips");
@@ -184,7 +184,7 @@ fn device_override_and_mismatch() {
     // The 16xx demo on a 1843 board: allowed (same band, TX1/TX2 exist), its layout used.
     let cfg = RadarConfig::from_file_for(&p, Some(Board::Iwr1843Boost)).unwrap();
     assert_eq!(cfg.board(), Board::Iwr1843Boost);
-    assert_eq!(cfg.device.evidence.to_string(), "given by --device");
+    assert_eq!(cfg.device().evidence.to_string(), "given by --device");
     // A 77-GHz chirp on the 60-GHz ISK: refused, naming the band.
     let e = RadarConfig::from_file_for(&p, Some(Board::Xwr6843Isk)).unwrap_err();
     assert!(

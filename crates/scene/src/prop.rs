@@ -358,7 +358,7 @@ impl SimWorld {
 
     /// The frame whose cached path set serves a chirp at `t_s`, if any.
     fn frame_of(&self, t_s: f64) -> Option<u64> {
-        let rel = t_s - self.cfg.frame.trigger_delay_ms * 1e-3;
+        let rel = t_s - self.cfg.frame().trigger_delay_ms * 1e-3;
         if rel < 0.0 {
             return None;
         }

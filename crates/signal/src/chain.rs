@@ -154,7 +154,7 @@ impl ReceiverChain {
         Ok(ReceiverChain {
             tx_power_w: db_to_lin(s.tx_power_dbm - p.tx_out_power_backoff_db - 30.0),
             rx_gain: db_to_lin(rx_gain_db),
-            full_scale_counts: (1u64 << (cfg.adc.bits.bits() - 1)) as f64,
+            full_scale_counts: (1u64 << (cfg.adc().bits.bits() - 1)) as f64,
             full_scale_w: db_to_lin(s.adc_full_scale_dbm - 30.0),
             wavelength_m: cfg.effective_wavelength_m(),
             sample_rate_hz: cfg.sample_rate_hz(),

@@ -162,7 +162,7 @@ impl Synthesizer {
     /// synthesiser uses only those path lengths.
     pub fn new(cfg: &RadarConfig, settings: &SignalSettings) -> Result<Synthesizer, SignalError> {
         settings.validate()?;
-        if !cfg.adc.format.is_complex() {
+        if !cfg.adc().format.is_complex() {
             return Err(SignalError::UnsupportedConfig(
                 "adcCfg adcOutputFmt 0 (real sampling) is not synthesised; use 1 (complex1x) or 2 (complex2x)"
                     .into(),
@@ -233,8 +233,8 @@ impl Synthesizer {
             gridders,
             synthesis,
             noise_sigma_counts,
-            adc_min: cfg.adc.bits.min_count() as f64,
-            adc_max: cfg.adc.bits.max_count() as f64,
+            adc_min: cfg.adc().bits.min_count() as f64,
+            adc_max: cfg.adc().bits.max_count() as f64,
             iq_gain: 10f64.powf(settings.iq_gain_imbalance_db / 20.0),
             iq_sin: phi.sin(),
             iq_cos: phi.cos(),

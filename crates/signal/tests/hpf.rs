@@ -14,10 +14,16 @@ fn tail_amplitude(x: &[egoradar_radar::Complex32]) -> f64 {
 
 #[test]
 fn tone_at_the_corner_is_minus_3_db_per_section() {
-    let mut cfg = paper_cfg_loops(1);
-    // hpfCornerFreq1 = 2 (350 kHz), hpfCornerFreq2 = 0 (350 kHz).
-    cfg.profiles[0].hpf_corner1_code = 2;
-    cfg.profiles[0].hpf_corner2_code = 0;
+    // hpfCornerFreq1 = 2 (350 kHz), hpfCornerFreq2 = 0 (350 kHz): profileCfg arguments 11
+    // and 12; one loop for a small frame.
+    let cfg = cfg_with(&paper_cfg_loops(1), "profileCfg", &[(11, "2"), (12, "0")]);
+    assert_eq!(
+        (
+            cfg.profiles()[0].hpf_corner1_code,
+            cfg.profiles()[0].hpf_corner2_code
+        ),
+        (2, 0)
+    );
     let fc = 350e3;
     // Beat frequency S·2R/c = fc ⇒ R = fc·c/(2S).
     let r = fc * egoradar_radar::SPEED_OF_LIGHT_M_S / (2.0 * cfg.slope_hz_per_s());

@@ -193,7 +193,7 @@ fn fast_path_is_used_and_is_deterministic_across_threads() {
                 .all(|(x, y)| x.re.to_bits() == y.re.to_bits() && x.im.to_bits() == y.im.to_bits()),
             "{mode:?}: 1 and 2 threads differ"
         );
-        let chirps = (cfg.chirps_per_loop() * cfg.frame.num_loops as usize) as u64;
+        let chirps = (cfg.chirps_per_loop() * cfg.frame().num_loops as usize) as u64;
         match mode {
             Synthesis::Exact => assert_eq!(sa.gridded_chirps, 0),
             _ => assert_eq!(sa.gridded_chirps, chirps, "{mode:?}"),

@@ -48,8 +48,8 @@ fn huge_echo_clips_at_full_scale_and_is_counted() {
     let mut out = AdcFrame::zeros(0, syn.shape());
     let st = syn.synthesize_frame(0, &src, 1, &mut out).unwrap();
     let (lo, hi) = (
-        cfg.adc.bits.min_count() as f32,
-        cfg.adc.bits.max_count() as f32,
+        cfg.adc().bits.min_count() as f32,
+        cfg.adc().bits.max_count() as f32,
     );
     assert!(
         out.data

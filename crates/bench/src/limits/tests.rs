@@ -49,7 +49,7 @@ fn rows(method: &str, err_m_s: f64, estimated: u64) -> Vec<ResultRow> {
             );
             if f < estimated {
                 r.speed_m_s = Some(v + err_m_s);
-                r.status = "ok".into();
+                r.status = crate::results::RowStatus::Ok;
             }
             out.push(r);
         }

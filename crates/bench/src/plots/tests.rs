@@ -28,9 +28,9 @@ fn rows() -> Vec<ResultRow> {
                 heading_rad: None,
                 n_static: Some(3),
                 status: if est.is_some() {
-                    "ok".into()
+                    crate::results::RowStatus::Ok
                 } else {
-                    "no".into()
+                    crate::results::RowStatus::NoEstimate("no".into())
                 },
                 crb_speed_m_s: Some(1e-4),
                 sigma_speed_m_s: None,
@@ -160,7 +160,7 @@ fn a_method_without_an_estimate_says_so_in_the_series_legend() {
     let silent = methods[0].clone();
     for r in rows.iter_mut().filter(|r| r.method == silent) {
         r.speed_m_s = None;
-        r.status = "too few static points".into();
+        r.status = crate::results::RowStatus::NoEstimate("too few static points".into());
     }
     let files = time_series(dir.path(), "demo", &rows, &methods).unwrap();
     let svg = files

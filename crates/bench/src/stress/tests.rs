@@ -59,7 +59,7 @@ fn rows_at(x: f64, frames: u64, scale: &dyn Fn(f64) -> f64) -> Vec<ResultRow> {
             );
             let e = scale(x) * if i % 2 == 0 { 0.7 } else { 1.3 };
             r.speed_m_s = Some(0.2 + e);
-            r.status = "ok".into();
+            r.status = crate::results::RowStatus::Ok;
             r
         })
         .collect()
@@ -122,7 +122,7 @@ fn a_crossing_of_coverage_alone_is_the_bracket_middle_not_an_extrapolation() {
         if x < 5.0 {
             for r in rows.iter_mut().skip(2) {
                 r.speed_m_s = None;
-                r.status = "refused".into();
+                r.status = crate::results::RowStatus::NoEstimate("refused".into());
             }
         }
         Ok(rows)

@@ -92,7 +92,7 @@ pub fn load_cfg(path: &Path, device: Option<&str>) -> anyhow::Result<RadarConfig
 
 /// Warn once when the first frame's words look offset binary.
 pub fn warn_offset_binary(what: &Path, c: OffsetBinaryCheck, cfg: &RadarConfig) {
-    if c.looks_offset_binary(cfg.adc.bits) {
+    if c.looks_offset_binary(cfg.adc().bits) {
         eprintln!(
             "warning: {}: the ADC words look offset binary (mean |word| {:.0} read as two's complement, {:.0} read as offset binary); if the capture is offset binary, rerun with --offset-binary",
             what.display(),
@@ -206,11 +206,11 @@ pub fn run(a: ConvertArgs) -> anyhow::Result<()> {
     let mut write_frame = |mut f: RawFrame, last: bool| -> anyhow::Result<()> {
         let rel = f.index - *first_index.get_or_insert(f.index);
         if a.offset_binary {
-            offset_binary_to_twos_complement(&mut f.bytes, cfg.adc.bits);
+            offset_binary_to_twos_complement(&mut f.bytes, cfg.adc().bits);
         } else if !checked {
             warn_offset_binary(
                 &in_path,
-                OffsetBinaryCheck::of(&f.bytes, cfg.adc.bits),
+                OffsetBinaryCheck::of(&f.bytes, cfg.adc().bits),
                 &cfg,
             );
         }
@@ -274,7 +274,7 @@ pub fn run(a: ConvertArgs) -> anyhow::Result<()> {
     let report = serde_json::json!({
         "input": { "kind": input.kind(), "path": input.path().display().to_string(), "port": match &input { PacketInput::Pcap { port, .. } => Some(*port), _ => None } },
         "cfg": a.cfg.display().to_string(),
-        "device": { "board": cfg.board().label(), "family": cfg.device.family.name(), "evidence": cfg.device.evidence.to_string() },
+        "device": { "board": cfg.board().label(), "family": cfg.device().family.name(), "evidence": cfg.device().evidence.to_string() },
         "bytes_per_frame": bpf,
         "whole_frames": frames_written,
         "adc_data_bytes": written_bytes,

@@ -171,9 +171,9 @@ impl Frames {
                     return None;
                 }
                 if *offset_binary {
-                    offset_binary_to_twos_complement(&mut f.bytes, cfg.adc.bits);
+                    offset_binary_to_twos_complement(&mut f.bytes, cfg.adc().bits);
                 } else if !*checked {
-                    warn_offset_binary(path, OffsetBinaryCheck::of(&f.bytes, cfg.adc.bits), cfg);
+                    warn_offset_binary(path, OffsetBinaryCheck::of(&f.bytes, cfg.adc().bits), cfg);
                 }
                 *checked = true;
                 Some(

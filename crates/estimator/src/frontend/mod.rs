@@ -310,7 +310,7 @@ impl FrontEnd {
                 shape.loops, shape.samples
             )));
         }
-        let n_bins = if cfg.adc.format.is_complex() {
+        let n_bins = if cfg.adc().format.is_complex() {
             shape.samples
         } else {
             shape.samples / 2

@@ -247,7 +247,7 @@ fn vec3(a: [f64; 3]) -> Vector3<f64> {
 /// Start and end (s) of frame `index`'s active chirps: from the frame trigger to the end of
 /// its last chirp (`RadarConfig::frame_active_time_s`).
 pub fn frame_active_span_s(cfg: &RadarConfig, index: u64) -> (f64, f64) {
-    let t0 = cfg.frame.trigger_delay_ms * 1e-3 + index as f64 * cfg.frame_period_s();
+    let t0 = cfg.frame().trigger_delay_ms * 1e-3 + index as f64 * cfg.frame_period_s();
     (t0, t0 + cfg.frame_active_time_s())
 }
 

@@ -112,29 +112,72 @@ pub struct CommandLines {
 
 /// A validated radar configuration: the typed commands plus every other line, verbatim.
 ///
+/// Always validated: the only ways to make one are parsing (`FromStr`, [`RadarConfig::from_file`],
+/// [`RadarConfig::parse_for`]), which validates, so its fields are private and read through
+/// accessors; it serialises (for reports) but does not deserialise, which would skip validation.
+/// To change a configuration, edit its text ([`RadarConfig::to_cfg_string`]) and parse again.
+///
 /// Equality compares the typed commands and the other commands (not comments or line numbers),
 /// which is what "re-parses to the same config" means.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct RadarConfig {
     /// `channelCfg`.
-    pub channel: ChannelCfg,
+    pub(crate) channel: ChannelCfg,
     /// `adcCfg`.
-    pub adc: AdcCfg,
+    pub(crate) adc: AdcCfg,
     /// `adcbufCfg`.
-    pub adcbuf: AdcbufCfg,
+    pub(crate) adcbuf: AdcbufCfg,
     /// Every `profileCfg`.
-    pub profiles: Vec<ProfileCfg>,
+    pub(crate) profiles: Vec<ProfileCfg>,
     /// Every `chirpCfg`.
-    pub chirps: Vec<ChirpCfg>,
+    pub(crate) chirps: Vec<ChirpCfg>,
     /// `frameCfg`.
-    pub frame: FrameCfg,
+    pub(crate) frame: FrameCfg,
     /// All lines in source order (comments and commands), for a faithful rewrite.
-    pub lines: Vec<CfgLine>,
+    pub(crate) lines: Vec<CfgLine>,
     /// Where each typed command stood.
-    pub line_of: CommandLines,
+    pub(crate) line_of: CommandLines,
     /// The device family and board the configuration is read for, and why.
-    #[serde(default)]
-    pub device: DeviceInfo,
+    pub(crate) device: DeviceInfo,
+}
+
+impl RadarConfig {
+    /// `channelCfg`.
+    pub fn channel(&self) -> &ChannelCfg {
+        &self.channel
+    }
+    /// `adcCfg`.
+    pub fn adc(&self) -> &AdcCfg {
+        &self.adc
+    }
+    /// `adcbufCfg`.
+    pub fn adcbuf(&self) -> &AdcbufCfg {
+        &self.adcbuf
+    }
+    /// Every `profileCfg`, in file order.
+    pub fn profiles(&self) -> &[ProfileCfg] {
+        &self.profiles
+    }
+    /// Every `chirpCfg`, in file order.
+    pub fn chirps(&self) -> &[ChirpCfg] {
+        &self.chirps
+    }
+    /// `frameCfg`.
+    pub fn frame(&self) -> &FrameCfg {
+        &self.frame
+    }
+    /// All lines in source order (comments and commands).
+    pub fn lines(&self) -> &[CfgLine] {
+        &self.lines
+    }
+    /// Where each typed command stood (1-based lines).
+    pub fn line_of(&self) -> &CommandLines {
+        &self.line_of
+    }
+    /// The device family and board the configuration is read for, and why.
+    pub fn device(&self) -> &DeviceInfo {
+        &self.device
+    }
 }
 
 impl PartialEq for RadarConfig {
@@ -695,9 +738,9 @@ impl RadarConfig {
                 return Err(perr(
                     "startFreq",
                     format!(
-                        "sweep {:.4}–{:.4} GHz leaves the {board}'s {}–{} GHz band (board from: {})",
-                        lo / 1e9,
-                        hi / 1e9,
+                        "sweep {}–{} GHz leaves the {board}'s {}–{} GHz band (board from: {})",
+                        short_ghz(lo / 1e9),
+                        short_ghz(hi / 1e9),
                         band_lo / 1e9,
                         band_hi / 1e9,
                         self.device.evidence
@@ -773,5 +816,15 @@ impl RadarConfig {
     /// The `.cfg` text of this configuration; it re-parses to an equal config.
     pub fn to_cfg_string(&self) -> String {
         write::write_cfg(self)
+    }
+}
+
+/// A frequency in GHz for a message: four decimals, in exponent form beyond 10⁶ GHz (a value
+/// such as 1e308 Hz would otherwise print 300 digits).
+fn short_ghz(ghz: f64) -> String {
+    if ghz.abs() < 1e6 {
+        format!("{ghz:.4}")
+    } else {
+        format!("{ghz:.4e}")
     }
 }

@@ -16,10 +16,33 @@ pub fn paper_cfg() -> RadarConfig {
     RadarConfig::from_file(path).unwrap()
 }
 
+/// `base` with arguments of every `command` line set, `(arg, value)` with `arg` 0-based after
+/// the command's name, parsed (and so validated) again: a `RadarConfig` is only made by
+/// parsing.
+pub fn cfg_with(base: &RadarConfig, command: &str, set: &[(usize, &str)]) -> RadarConfig {
+    let text: Vec<String> = base
+        .to_cfg_string()
+        .lines()
+        .map(|l| {
+            let mut w: Vec<&str> = l.split_whitespace().collect();
+            if w.first() == Some(&command) {
+                for (arg, value) in set {
+                    w[arg + 1] = value;
+                }
+                w.join(" ")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    text.join("\n").parse().unwrap()
+}
+
 /// The paper cfg with `numLoops` replaced (smaller frames for quick tests).
 pub fn paper_cfg_loops(loops: u32) -> RadarConfig {
-    let mut c = paper_cfg();
-    c.frame.num_loops = loops;
+    // frameCfg chirpStart chirpEnd numLoops …
+    let c = cfg_with(&paper_cfg(), "frameCfg", &[(2, &loops.to_string())]);
+    assert_eq!(c.frame().num_loops, loops);
     c
 }
 
