@@ -10,14 +10,14 @@
 pub mod crb;
 mod estimate;
 pub mod fit;
-pub mod freq;
+mod freq;
 pub mod frontend;
 pub mod methods;
-pub mod quartic;
+mod quartic;
 mod registry;
-pub mod segment;
-pub mod stats;
-pub mod tangential;
+mod segment;
+mod stats;
+mod tangential;
 
 pub use estimate::{
     BinPhase, Diagnostics, Estimate, FrameInput, Histogram, NoEstimate, PointLabel, SpeedEstimator,

@@ -34,7 +34,9 @@ pub fn normalized_coefficients(eps: f64, kappa: f64) -> [f64; 5] {
 }
 
 /// Coefficients `[a4, a3, a2, a1, a0]` of the quartic in v (SI units): t, K (m), r0 (m),
-/// `c_theta = c·Θ` (m/s).
+/// `c_theta = c·Θ` (m/s). Only the tests' comparison with the public code's root choice uses
+/// the raw form; the estimator solves the normalised one.
+#[cfg(test)]
 pub fn raw_coefficients(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> [f64; 5] {
     let c2 = c_theta_m_s * c_theta_m_s;
     [
@@ -145,6 +147,7 @@ pub fn speed_from_sample(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> Opt
 /// |root| of least magnitude among the real roots of the raw quartic (the choice of the
 /// public code: all roots, smallest absolute value), for comparison only. For t·K > 0 it is the
 /// spurious root near `−v0·(1 − ε·sin²(θ−α))`, biased low by `≈ 2ε·sin²(θ − α)`.
+#[cfg(test)]
 pub fn least_magnitude_speed(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> Option<f64> {
     roots(&raw_coefficients(t_s, k_m, r0_m, c_theta_m_s))
         .into_iter()

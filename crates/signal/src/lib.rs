@@ -23,22 +23,23 @@
 //!
 //! [`PointTargets`] is a ready-made source of point scatterers in uniform motion.
 
-pub mod chain;
+mod chain;
 mod echo;
 mod error;
-pub mod fast;
-pub mod gauss;
-pub mod hpf;
+mod fast;
+mod gauss;
+mod hpf;
 mod many;
 mod nufft;
-pub mod phase_noise;
+mod phase_noise;
 mod point_targets;
 mod reference;
-pub mod rng;
+mod rng;
 mod settings;
 mod synth;
 
 pub use chain::{AntennaPattern, ReceiverChain};
+pub use hpf::IfHighPass;
 pub use echo::{Echo, EchoSource, PathLength};
 pub use error::SignalError;
 pub use point_targets::{PointTarget, PointTargets};

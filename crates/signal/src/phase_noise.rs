@@ -86,7 +86,8 @@ impl PhaseNoise {
         PhaseNoise { sigma, fft, len }
     }
 
-    /// Expected variance of `ω_n` ((rad/s)²).
+    /// Expected variance of `ω_n` ((rad/s)²); the tests' check of the PSD integral.
+    #[cfg(test)]
     pub fn omega_variance(&self) -> f64 {
         self.sigma.iter().map(|s| s * s).sum()
     }

@@ -3,7 +3,7 @@
 
 mod common;
 use common::*;
-use egoradar_signal::hpf::IfHighPass;
+use egoradar_signal::IfHighPass;
 use egoradar_signal::{PointTarget, SignalSettings};
 use nalgebra::Vector3;
 
