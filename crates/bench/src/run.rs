@@ -9,7 +9,7 @@ use crate::results::{ResultRow, sort_rows};
 use crate::suite::SuiteEntry;
 use egoradar_estimator::crb::frame_crb;
 use egoradar_estimator::{
-    FrameInput, FrontEnd, FrontEndConfig, NoEstimate, UnknownMethod, make_estimator,
+    FramePipeline, FrontEndConfig, NoEstimate, UnknownMethod, make_estimator,
 };
 use egoradar_radar::{AdcFrame, FrameShape, ImuSample, RadarConfig};
 use egoradar_scene::{Scene, SceneError, SimWorld};
@@ -276,14 +276,14 @@ pub fn run_world(
     let cfg = world.radar_config().clone();
     let synth = Synthesizer::new(&cfg, &scene.spec.signal)
         .map_err(|e| fail(FailureCause::Signal(Arc::new(e))))?;
-    let mut front =
-        FrontEnd::new(&cfg, opts.front_end.clone()).map_err(|e| fail(FailureCause::FrontEnd(e)))?;
-    let mut estimators = opts
+    let estimators = opts
         .methods
         .iter()
         .map(|m| make_estimator(m, seed))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| fail(FailureCause::Method(Arc::new(e))))?;
+    let mut pipeline = FramePipeline::new(&cfg, opts.front_end.clone(), estimators)
+        .map_err(|e| fail(FailureCause::FrontEnd(e)))?;
     let frames = frame_count(world, opts.max_frames);
     on_event(Progress::SceneStarted { frames });
     let mut recorder = match &opts.rerun_dir {
@@ -324,19 +324,10 @@ pub fn run_world(
                 })
             })?;
         clipped += stats.clipped_samples;
-        let t_front = std::time::Instant::now();
-        let product = front.process(&frame);
-        let front_s = t_front.elapsed().as_secs_f64();
+        let out = pipeline.run(&frame, &cfg, &imu, None);
+        let product = &out.product;
         // The estimand: the frame-mean velocity (scene::FrameVelocity), 3-D, radar frame.
         let truth = world.frame_velocity(f);
-        let mut input = FrameInput::new(&frame, &cfg);
-        // What a capture holds once the frame is done: IMU samples up to its last chirp.
-        input = input.with_imu(egoradar_estimator::methods::imu::imu_up_to_frame_end(
-            &cfg, f, &imu,
-        ));
-        if let Ok(p) = &product {
-            input = input.with_front_end(p);
-        }
         let snr_db = product.as_ref().ok().and_then(|p| {
             let mut s: Vec<f64> = p.points.iter().map(|q| q.snr_db).collect();
             s.sort_by(f64::total_cmp);
@@ -344,7 +335,7 @@ pub fn run_world(
         });
         // Every method's row on this frame starts the same: the scene, the frame-mean truth,
         // the detection SNR; the estimate or the reason for none is filled in after.
-        let t_s = input.t_s;
+        let t_s = out.t_s;
         let new_row = |method: &str| {
             ResultRow::new(
                 scene_tag(entry, scene, &platform),
@@ -355,28 +346,19 @@ pub fn run_world(
             )
         };
         let mut outs = Vec::new();
-        for est in estimators.iter_mut() {
-            let t_est = std::time::Instant::now();
-            let out = match &product {
-                Ok(_) => est.estimate(&input),
-                Err(e) => Err(e.clone()),
-            };
-            latency_s.push((
-                est.name().to_string(),
-                f,
-                front_s + t_est.elapsed().as_secs_f64(),
-            ));
+        for m in &out.methods {
+            latency_s.push((m.method.to_string(), f, out.front_s + m.latency_s));
             if recorder.is_some() {
-                outs.push((est.name().to_string(), out.clone()));
+                outs.push((m.method.to_string(), m.result.clone()));
             }
-            let row = new_row(est.name());
-            let row = match out {
+            let row = new_row(m.method);
+            let row = match &m.result {
                 Ok(e) => {
-                    let mut row = row.with_estimate(&e);
-                    if let (Ok(p), false) = (&product, e.diagnostics.labels.is_empty()) {
+                    let mut row = row.with_estimate(e);
+                    if let (Ok(p), false) = (product, e.diagnostics.labels.is_empty()) {
                         let v = truth.velocity_radar_m_s;
                         let vt = [v.x, v.y, v.z];
-                        let model = e.velocity_model(input.heading_prior_rad);
+                        let model = e.velocity_model(out.heading_prior_rad);
                         row.crb_speed_m_s =
                             frame_crb(p, &e.diagnostics.labels, vt, model).speed_m_s;
                     }
@@ -388,30 +370,23 @@ pub fn run_world(
         }
         for m in &opts.in_process {
             let t_est = std::time::Instant::now();
-            let out = m.0.estimate(&frame, &cfg);
+            let answer = m.0.estimate(&frame, &cfg);
             latency_s.push((m.0.name().to_string(), f, t_est.elapsed().as_secs_f64()));
             let row = new_row(m.0.name());
-            rows.push(match out {
+            rows.push(match answer {
                 Ok(Some(e)) => row.with_external(&e),
                 Ok(None) => row.with_reason(IN_PROCESS_NO_ESTIMATE),
                 Err(msg) => row.with_reason(format_args!("in-process failed: {msg}")),
             });
         }
         if let Some(r) = recorder.as_mut() {
-            r.log_frame(
-                &cfg,
-                f,
-                input.t_s,
-                Some(world),
-                product.as_ref().ok(),
-                &outs,
-            )
-            .map_err(|e| {
-                fail(FailureCause::Record {
-                    frame: Some(f),
-                    source: Arc::new(e),
-                })
-            })?;
+            r.log_frame(&cfg, f, out.t_s, Some(world), product.as_ref().ok(), &outs)
+                .map_err(|e| {
+                    fail(FailureCause::Record {
+                        frame: Some(f),
+                        source: Arc::new(e),
+                    })
+                })?;
         }
         on_event(Progress::FrameDone);
     }

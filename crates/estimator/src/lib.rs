@@ -13,6 +13,7 @@ pub mod fit;
 mod freq;
 pub mod frontend;
 pub mod methods;
+mod pipeline;
 mod quartic;
 mod registry;
 mod segment;
@@ -24,6 +25,7 @@ pub use estimate::{
     Velocity, frame_mid_time_s,
 };
 pub use frontend::{FrontEnd, FrontEndConfig, FrontEndProduct, Point};
+pub use pipeline::{FrameOutcome, FramePipeline, MethodOutcome};
 pub use registry::{
     METHOD_NAMES, MethodListError, UnknownMethod, make_estimator, parse_method_list,
 };

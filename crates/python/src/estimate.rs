@@ -4,9 +4,8 @@
 use crate::array::frames_of;
 use crate::cfg::PyRadarConfig;
 use crate::errors::input;
-use egoradar_estimator::methods::imu::imu_up_to_frame_end;
 use egoradar_estimator::{
-    Estimate, FrameInput, FrontEnd, FrontEndConfig, METHOD_NAMES, NoEstimate, SpeedEstimator,
+    Estimate, FramePipeline, FrontEndConfig, METHOD_NAMES, NoEstimate, SpeedEstimator,
     make_estimator,
 };
 use egoradar_radar::{AdcFrame, FrameShape, ImuSample, RadarConfig};
@@ -95,28 +94,21 @@ struct Outcome {
     result: Result<Estimate, NoEstimate>,
 }
 
-/// The CLI's per-frame loop (`egoradar estimate`): front end once, then every method.
+/// The CLI's per-frame loop (`egoradar estimate`), through the shared frame pipeline.
 fn run(
     cfg: &RadarConfig,
     frames: &[AdcFrame],
-    methods: &[&'static str],
-    ests: &mut [Box<dyn SpeedEstimator>],
-    fe: &mut FrontEnd,
+    pipeline: &mut FramePipeline,
     imu: &[ImuSample],
     prior_rad: Option<f64>,
 ) -> Vec<Outcome> {
-    let mut out = Vec::with_capacity(frames.len() * methods.len());
+    let mut out = Vec::new();
     for frame in frames {
-        let prod = fe.process(frame).ok();
-        let mut input = FrameInput::new(frame, cfg)
-            .with_heading_prior(prior_rad)
-            .with_imu(imu_up_to_frame_end(cfg, frame.index, imu));
-        input.front = prod.as_ref();
-        for (m, est) in methods.iter().zip(ests.iter_mut()) {
+        for m in pipeline.run(frame, cfg, imu, prior_rad).methods {
             out.push(Outcome {
                 frame: frame.index,
-                method: m,
-                result: est.estimate(&input),
+                method: m.method,
+                result: m.result,
             });
         }
     }
@@ -199,15 +191,15 @@ pub(crate) fn estimate<'py>(
     }
     let imu = imu_of(imu)?;
     let frames = frames_of(adc, FrameShape::from(c), first_frame, "adc")?;
-    let mut fe = FrontEnd::new(c, front_end(cfar)?).map_err(|e| input(format!("cfg: {e}")))?;
-    let mut ests: Vec<Box<dyn SpeedEstimator>> = names
+    let ests: Vec<Box<dyn SpeedEstimator>> = names
         .iter()
         .map(|m| make_estimator(m, seed).map_err(input))
         .collect::<PyResult<_>>()?;
+    let mut pipeline =
+        FramePipeline::new(c, front_end(cfar)?, ests).map_err(|e| input(format!("cfg: {e}")))?;
     let pool = crate::pool(threads)?;
     let prior = heading_prior_deg.map(f64::to_radians);
-    let outcomes =
-        py.detach(|| pool.install(|| run(c, &frames, &names, &mut ests, &mut fe, &imu, prior)));
+    let outcomes = py.detach(|| pool.install(|| run(c, &frames, &mut pipeline, &imu, prior)));
     let list = PyList::empty(py);
     for o in &outcomes {
         list.append(outcome_dict(py, o)?)?;

@@ -39,9 +39,9 @@ mod settings;
 mod synth;
 
 pub use chain::{AntennaPattern, ReceiverChain};
-pub use hpf::IfHighPass;
 pub use echo::{Echo, EchoSource, PathLength};
 pub use error::SignalError;
+pub use hpf::IfHighPass;
 pub use point_targets::{PointTarget, PointTargets};
 pub use settings::{SignalSettings, Synthesis};
 pub use synth::{AUTO_MIN_JOBS, FrameStats, SYNTHESIS_ENV, Synthesizer, processing_gain_db};

@@ -16,7 +16,7 @@ use clap::Args;
 use egoradar_bench::capture::Staged;
 use egoradar_bench::record::RunRecorder;
 use egoradar_bench::truth_csv::{TruthRow, read_truth_csv};
-use egoradar_estimator::{FrameInput, FrontEnd, SpeedEstimator, make_estimator};
+use egoradar_estimator::{FramePipeline, SpeedEstimator, make_estimator};
 use egoradar_radar::imu::read_imu_csv;
 use egoradar_radar::{
     AdcFrame, BinLayout, BinReader, ImuSample, OffsetBinaryCheck, PacketFrames, RadarConfig,
@@ -292,9 +292,7 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
             }
         }
     };
-    let mut fe = FrontEnd::new(&cfg, a.cfar.front_end())
-        .map_err(|e| bad_input(format!("{}: {e}", cfg_path.display())))?;
-    let mut ests: Vec<Box<dyn SpeedEstimator>> = methods
+    let ests: Vec<Box<dyn SpeedEstimator>> = methods
         .iter()
         .map(|m| match (*m, a.imu_start_velocity) {
             ("imu", Some(v)) => {
@@ -304,6 +302,8 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
             _ => make_estimator(m, a.seed).expect("names come from METHOD_NAMES"),
         })
         .collect();
+    let mut pipeline = FramePipeline::new(&cfg, a.cfar.front_end(), ests)
+        .map_err(|e| bad_input(format!("{}: {e}", cfg_path.display())))?;
     // Created after every input has been checked: bad input up front leaves no recording. From
     // here on every exit path (errors included) drops or finishes it, which writes the footer.
     let mut recorder = match &a.rerun {
@@ -332,7 +332,7 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
-    let mut out: Box<dyn Write> = match (&mut partial, &a.out) {
+    let mut out_w: Box<dyn Write> = match (&mut partial, &a.out) {
         // A failure names the file asked for, not its hidden temporary name.
         (Some((st, name)), Some(p)) => Box::new(st.create(name).map_err(|e| match e {
             egoradar_bench::capture::CaptureError::Io { source, .. } => {
@@ -364,33 +364,24 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     while let Some(frame) = frames.next_frame(&cfg) {
         let frame = frame?;
         if frames_read == 0 {
-            writeln!(out, "{HEADER}").map_err(werr)?;
+            writeln!(out_w, "{HEADER}").map_err(werr)?;
         }
         frames_read += 1;
-        let prod = fe.process(&frame).ok();
-        let base = FrameInput::new(&frame, &cfg).with_heading_prior(prior);
-        let t_s = base.t_s;
-        let mut input = base.with_imu(egoradar_estimator::methods::imu::imu_up_to_frame_end(
-            &cfg,
-            frame.index,
-            &imu,
-        ));
-        input.front = prod.as_ref();
+        let out = pipeline.run(&frame, &cfg, &imu, prior);
         let mut recorded = Vec::new();
-        for (mi, est) in ests.iter_mut().enumerate() {
-            let r = est.estimate(&input);
+        for (mi, m) in out.methods.iter().enumerate() {
             if recorder.is_some() {
-                recorded.push((methods[mi].to_string(), r.clone()));
+                recorded.push((m.method.to_string(), m.result.clone()));
             }
             err[mi].2 += 1;
-            match r {
+            match &m.result {
                 Ok(e) => {
                     let v = e.velocity;
                     writeln!(
-                        out,
+                        out_w,
                         "{},{},{},{:.3e},{},{},{},{},{},ok",
                         frame.index,
-                        methods[mi],
+                        m.method,
                         fixed6(e.speed_m_s),
                         e.sigma_speed_m_s,
                         fmt_opt(v.map(|v| v.x_m_s)),
@@ -407,7 +398,7 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
                 }
                 Err(reason) => {
                     let s = reason.to_string().replace(['"', ','], ";");
-                    writeln!(out, "{},{},,,,,,,,{s}", frame.index, methods[mi]).map_err(werr)?;
+                    writeln!(out_w, "{},{},,,,,,,,{s}", frame.index, m.method).map_err(werr)?;
                 }
             }
         }
@@ -419,9 +410,9 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
             rec.log_capture_frame(
                 &cfg,
                 frame.index,
-                t_s,
+                out.t_s,
                 truth_speed,
-                prod.as_ref(),
+                out.product.as_ref().ok(),
                 &recorded,
             )
             .with_context(|| format!("--rerun: frame {}", frame.index))?;
@@ -433,8 +424,8 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
             bin.display()
         )));
     }
-    out.flush().map_err(werr)?;
-    drop(out);
+    out_w.flush().map_err(werr)?;
+    drop(out_w);
     if let Some(w) = frames.cut_short() {
         eprintln!("warning: {w}");
     }
