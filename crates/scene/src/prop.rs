@@ -507,14 +507,10 @@ impl SimWorld {
             } => {
                 let s = &self.objs.scatterers[scat as usize];
                 let (q, _) = scatterer_kinematics(s, &self.objs.movers, t_s);
-                let image = |leg: &Leg| {
-                    let mut x = q[0];
-                    for &w in leg.planes().iter().rev() {
-                        x = planes[w as usize].mirror_point(&x);
-                    }
-                    x
-                };
-                let (qt, qr) = (image(&ltx), image(&lrx));
+                let (qt, qr) = (
+                    leg_image(planes, &q[0], &ltx),
+                    leg_image(planes, &q[0], &lrx),
+                );
                 let rl: [f64; 4] = std::array::from_fn(|j| (qr - rx[j]).norm());
                 for (i, row) in out.iter_mut().enumerate() {
                     let tl = (qt - tx[i]).norm();
