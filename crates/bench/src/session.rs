@@ -107,6 +107,35 @@ impl SuiteCheck {
     }
 }
 
+/// A finished bench run: every row, the run's metadata (each scene's own Doppler bin and v_max
+/// among it) and each method's per-frame latency (never written to results or report).
+#[derive(Debug)]
+pub struct SuiteRun {
+    /// Every row of the scenes that ran, in suite order.
+    pub rows: Vec<ResultRow>,
+    /// The run's metadata, with the scenes run and the failures (both sorted).
+    pub meta: RunMeta,
+    /// `(scene, frame, method) → s`.
+    pub latency: Latencies,
+}
+
+impl SuiteCheck {
+    /// The run of `plan` over `entries` from the results of `run_suite*` (one per entry).
+    pub fn finish(
+        &self,
+        plan: &RunPlan,
+        entries: &[SuiteEntry],
+        results: Vec<Result<SceneRun, SceneFailure>>,
+    ) -> SuiteRun {
+        let c = collect(entries, results);
+        SuiteRun {
+            rows: c.rows,
+            meta: self.meta(plan, c.scenes, c.failures),
+            latency: c.latency,
+        }
+    }
+}
+
 /// Finished scenes gathered: rows in suite order, the scenes run, the failures
 /// `(scene, one-line reason)` in suite order, and every method's per-frame latency.
 #[derive(Debug, Default)]

@@ -6,7 +6,7 @@ use crate::errors::{failure, input};
 use egoradar_bench::external::{ExternalEstimate, ExternalOptions, run_suite_with_externals};
 use egoradar_bench::output::write_outputs;
 use egoradar_bench::run::{InProcess, InProcessMethod, RunOptions, detector_name};
-use egoradar_bench::session::{Collected, RunPlan, check_suite, collect};
+use egoradar_bench::session::{RunPlan, SuiteRun, check_suite};
 use egoradar_bench::staging::StagedDir;
 use egoradar_bench::suite::{SuiteEntry, embedded_suite, folder_suite};
 use egoradar_estimator::METHOD_NAMES;
@@ -206,13 +206,7 @@ pub(crate) fn bench<'py>(
     let results = py.detach(|| {
         pool.install(|| run_suite_with_externals(&entries, &opts, &no_externals, &|_| {}))
     });
-    let Collected {
-        mut rows,
-        scenes,
-        failures,
-        latency: _,
-    } = collect(&entries, results);
-    let meta = check.meta(&plan, scenes, failures);
+    let SuiteRun { mut rows, meta, .. } = check.finish(&plan, &entries, results);
     if let Some(dir) = &out {
         py.detach(|| -> Result<(), String> {
             let stage = StagedDir::new(dir).map_err(|e| format!("{}: {e}", dir.display()))?;

@@ -7,7 +7,7 @@ use clap::{Args, Subcommand};
 use egoradar_bench::external::{ExternalOptions, run_suite_with_externals};
 use egoradar_bench::output::{Extras, merge, write_outputs, write_outputs_with};
 use egoradar_bench::run::{Progress, RunOptions};
-use egoradar_bench::session::{Collected, RunPlan, check_suite, collect};
+use egoradar_bench::session::{RunPlan, SuiteRun, check_suite};
 use egoradar_bench::staging::StagedDir;
 use egoradar_bench::suite::{SuiteEntry, embedded_suite, folder_suite, shard};
 use std::path::PathBuf;
@@ -230,16 +230,14 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         })
     });
     progress.finish();
-    let Collected {
+    let SuiteRun {
         mut rows,
-        scenes,
-        failures,
+        meta,
         latency,
-    } = collect(&entries, results);
-    for (scene, msg) in &failures {
+    } = check.finish(&plan, &entries, results);
+    for (scene, msg) in &meta.failures {
         crate::note!("egoradar: bench: {scene}: {msg}");
     }
-    let meta = check.meta(&plan, scenes, failures);
     let gated = limits.is_some() || baseline.is_some();
     let verdict = gated.then(|| {
         super::gate::verdict(
