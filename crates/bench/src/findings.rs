@@ -217,6 +217,7 @@ pub fn group_seed(name: &str) -> u64 {
 }
 
 /// What the verdict's method is (for counting): `Some(method)` for a win.
+#[cfg(test)]
 pub fn winner(v: &Verdict) -> Option<&str> {
     match v {
         Verdict::Win { leader, .. } => Some(&leader.method),

@@ -186,8 +186,6 @@ pub enum Key {
         /// Marker drawn on the line.
         marker: Option<Marker>,
     },
-    /// A marker alone.
-    Marker(Marker),
     /// An edge triangle (values beyond the axis).
     Edge,
 }
@@ -274,10 +272,6 @@ pub fn draw_legend<DB: DrawingBackend>(
                     let (bx, by) = area.get_base_pixel();
                     draw_marker(area, m, ((x0 + x1) / 2 + bx, y + by), c, 4)?;
                 }
-            }
-            Key::Marker(m) => {
-                let (bx, by) = area.get_base_pixel();
-                draw_marker(area, m, ((x0 + x1) / 2 + bx, y + by), c, 4)?;
             }
             Key::Edge => {
                 let (bx, by) = area.get_base_pixel();
