@@ -37,7 +37,6 @@ use crate::run::{self, Progress, RunOptions, SceneFailure, SceneRun};
 use crate::suite::SuiteEntry;
 use egoradar_estimator::{METHOD_NAMES, frame_mid_time_s};
 use egoradar_scene::{Scene, SimWorld};
-use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::io::Read;
 use std::os::unix::process::{CommandExt, ExitStatusExt};
@@ -656,18 +655,9 @@ pub fn run_suite_with_externals(
     ext: &ExternalOptions,
     on_event: &(dyn Fn(Progress) + Sync),
 ) -> Vec<Result<SceneRun, SceneFailure>> {
-    entries
-        .par_iter()
-        .enumerate()
-        .map(|(index, e)| {
-            let r = run_scene_with_externals(e, opts, ext, on_event);
-            on_event(Progress::SceneDone {
-                index,
-                ok: r.is_ok(),
-            });
-            r
-        })
-        .collect()
+    run::run_each(entries, on_event, &|e| {
+        run_scene_with_externals(e, opts, ext, on_event)
+    })
 }
 
 #[cfg(test)]

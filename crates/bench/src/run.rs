@@ -414,11 +414,21 @@ pub fn run_suite(
     opts: &RunOptions,
     on_event: &(dyn Fn(Progress) + Sync),
 ) -> Vec<Result<SceneRun, SceneFailure>> {
+    run_each(entries, on_event, &|e| run_scene(e, opts, on_event))
+}
+
+/// Run `scene` on every entry in parallel on the current rayon pool, reporting each one's end;
+/// results in suite order.
+pub fn run_each(
+    entries: &[SuiteEntry],
+    on_event: &(dyn Fn(Progress) + Sync),
+    scene: &(dyn Fn(&SuiteEntry) -> Result<SceneRun, SceneFailure> + Sync),
+) -> Vec<Result<SceneRun, SceneFailure>> {
     entries
         .par_iter()
         .enumerate()
         .map(|(index, e)| {
-            let r = run_scene(e, opts, on_event);
+            let r = scene(e);
             on_event(Progress::SceneDone {
                 index,
                 ok: r.is_ok(),
