@@ -9,25 +9,34 @@ import egoradar
 from conftest import SCENES
 
 
-def ticks_while(work) -> tuple[int, float]:
-    """Python-level loop iterations on this thread while `work` runs on another."""
-    done = threading.Event()
-    t = threading.Thread(target=lambda: (work(), done.set()))
-    start = time.perf_counter()
+def python_runs_during(work) -> tuple[int, float]:
+    """How many times this thread ran Python code while `work` ran in native code on another
+    thread, and how long `work` took. A call that held the GIL would leave this thread no
+    iteration inside its window: the worker holds the GIL from its first timestamp to the
+    native call and again from the call's return to its second timestamp."""
+    window: dict[str, float] = {}
+
+    def worker() -> None:
+        window["start"] = time.perf_counter()
+        work()
+        window["end"] = time.perf_counter()
+
+    t = threading.Thread(target=worker)
     t.start()
-    n = 0
-    while not done.is_set():
-        n += 1
+    stamps = []
+    while t.is_alive():
+        stamps.append(time.perf_counter())
     t.join()
-    return n, time.perf_counter() - start
+    inside = sum(window["start"] < s < window["end"] for s in stamps)
+    return inside, window["end"] - window["start"]
 
 
 def test_simulate_and_estimate_release_the_gil():
     scene = egoradar.Scene.from_file(SCENES / "refl_2static_1dynamic.toml")
-    n, s = ticks_while(lambda: scene.simulate(frames=6, seed=1, threads=1))
-    # A call that held the GIL would leave this thread only the interpreter's switch interval
-    # (5 ms) now and then; free, it spins millions of times per second.
-    assert s > 0.1 and n / s > 100_000, (n, s)
-    sim = scene.simulate(frames=6, seed=1)
-    n, s = ticks_while(lambda: egoradar.estimate(sim.adc, sim.cfg, threads=1))
-    assert s > 0.03 and n / s > 100_000, (n, s)
+    n, s = python_runs_during(lambda: scene.simulate(frames=4, seed=1, threads=1))
+    # Free, this thread appends ≈ 10⁶ timestamps a second here; behind a C call that holds the
+    # GIL (e.g. `sum(range(3 * 10**7))`) it managed ≈ 7·10³ a second.
+    assert n / s > 100_000, (n, s)
+    sim = scene.simulate(frames=4, seed=1)
+    n, s = python_runs_during(lambda: egoradar.estimate(sim.adc, sim.cfg, threads=1))
+    assert n / s > 100_000, (n, s)
