@@ -14,6 +14,10 @@ use std::path::{Path, PathBuf};
 
 pub use crate::truth_csv::{TRUTH_CHIRPS_CSV_HEADER, TRUTH_CSV_HEADER};
 
+/// Largest `imu.csv` or `truth.csv` a reader of a capture reads (bytes): both are read whole
+/// (≈ 60 B per IMU sample), so a larger one is refused rather than loaded.
+pub const MAX_SIDECAR_BYTES: u64 = 256 << 20;
+
 /// Why a capture could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum CaptureError {

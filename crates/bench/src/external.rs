@@ -120,13 +120,7 @@ impl ExternalOptions {
             let (name, command) = a
                 .split_once('=')
                 .ok_or_else(|| ExternalSpecError::NoEquals(a.clone()))?;
-            let ok_char = |c: char| c.is_ascii_alphanumeric() || "-_.".contains(c);
-            if name.is_empty() || name.len() > 32 || !name.chars().all(ok_char) {
-                return Err(ExternalSpecError::BadName(name.into()));
-            }
-            if METHOD_NAMES.contains(&name) {
-                return Err(ExternalSpecError::BuiltIn(name.into()));
-            }
+            check_added_name(name)?;
             if externals.iter().any(|e| e.name == name) {
                 return Err(ExternalSpecError::Duplicate(name.into()));
             }
@@ -148,6 +142,20 @@ impl ExternalOptions {
     pub fn names(&self) -> Vec<String> {
         self.externals.iter().map(|e| e.name.clone()).collect()
     }
+}
+
+/// Whether `name` may name a method added to a run (an external, an in-process method):
+/// 1–32 characters of `[A-Za-z0-9._-]` ([`ExternalSpecError::BadName`]), not a built-in
+/// method's name ([`ExternalSpecError::BuiltIn`]).
+pub fn check_added_name(name: &str) -> Result<(), ExternalSpecError> {
+    let ok_char = |c: char| c.is_ascii_alphanumeric() || "-_.".contains(c);
+    if name.is_empty() || name.len() > 32 || !name.chars().all(ok_char) {
+        return Err(ExternalSpecError::BadName(name.into()));
+    }
+    if METHOD_NAMES.contains(&name) {
+        return Err(ExternalSpecError::BuiltIn(name.into()));
+    }
+    Ok(())
 }
 
 /// One frame's estimate from an external.

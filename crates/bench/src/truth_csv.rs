@@ -154,6 +154,42 @@ pub struct TruthRow {
     pub inst_heading_rad: f64,
 }
 
+impl TruthRow {
+    /// The row's values in [`TRUTH_CSV_HEADER`]'s order (counts as exact integers in f64), the
+    /// read-back twin of [`frame_row_values`].
+    pub fn values(&self) -> [f64; 21] {
+        let (v, vw, om, vi) = (
+            self.velocity_m_s,
+            self.velocity_world_m_s,
+            self.angular_velocity_rad_s,
+            self.inst_velocity_m_s,
+        );
+        [
+            self.frame as f64,
+            self.t_s,
+            self.t_first_chirp_s,
+            self.t_last_chirp_s,
+            self.chirps as f64,
+            self.speed_m_s,
+            v[0],
+            v[1],
+            v[2],
+            self.heading_rad,
+            vw[0],
+            vw[1],
+            vw[2],
+            om[0],
+            om[1],
+            om[2],
+            self.inst_speed_m_s,
+            vi[0],
+            vi[1],
+            vi[2],
+            self.inst_heading_rad,
+        ]
+    }
+}
+
 /// A malformed `truth.csv`: file, 1-based line, column name and what is wrong.
 #[derive(Debug, thiserror::Error)]
 #[error("{path}: line {line}: {field}: {msg}")]

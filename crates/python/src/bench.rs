@@ -3,7 +3,10 @@
 
 use crate::cfg::PyRadarConfig;
 use crate::errors::{failure, input};
-use egoradar_bench::external::{ExternalEstimate, ExternalOptions, run_suite_with_externals};
+use egoradar_bench::external::{
+    ExternalEstimate, ExternalOptions, ExternalSpecError, check_added_name,
+    run_suite_with_externals,
+};
 use egoradar_bench::output::write_outputs;
 use egoradar_bench::run::{InProcess, InProcessMethod, RunOptions, detector_name};
 use egoradar_bench::session::{RunPlan, SuiteRun, check_suite};
@@ -113,16 +116,18 @@ fn py_methods(estimators: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<InProcess>
         let name: String = k
             .extract()
             .map_err(|_| input(format!("python_estimators: key {k} is not a string")))?;
-        let ok_char = |c: char| c.is_ascii_alphanumeric() || "-_.".contains(c);
-        if name.is_empty() || name.len() > 32 || !name.chars().all(ok_char) {
-            return Err(input(format!(
-                "python_estimators: '{name}': a name is 1–32 characters of A–Z, a–z, 0–9, '-', '_', '.'"
-            )));
-        }
-        if METHOD_NAMES.contains(&name.as_str()) {
-            return Err(input(format!(
-                "python_estimators: '{name}' is a built-in method's name"
-            )));
+        match check_added_name(&name) {
+            Ok(()) => {}
+            Err(ExternalSpecError::BuiltIn(_)) => {
+                return Err(input(format!(
+                    "python_estimators: '{name}' is a built-in method's name"
+                )));
+            }
+            Err(_) => {
+                return Err(input(format!(
+                    "python_estimators: '{name}': a name is 1–32 characters of A–Z, a–z, 0–9, '-', '_', '.'"
+                )));
+            }
         }
         if !v.is_callable() {
             return Err(input(format!(

@@ -16,14 +16,8 @@ use pyo3::types::{PyDict, PyList, PyString};
 pub(crate) fn front_end(cfar: &str) -> PyResult<FrontEndConfig> {
     use egoradar_estimator::frontend::CfarKind;
     let mut fe = FrontEndConfig::default();
-    fe.cfar.kind = match cfar {
-        "ca" => CfarKind::CellAveraging,
-        // Rank 0.75 of the training cells, as the CLI's `--cfar os`.
-        "os" => CfarKind::OrderedStatistic {
-            rank_fraction: 0.75,
-        },
-        other => return Err(input(format!("cfar: unknown '{other}' (known: ca, os)"))),
-    };
+    fe.cfar.kind = CfarKind::from_name(cfar)
+        .ok_or_else(|| input(format!("cfar: unknown '{cfar}' (known: ca, os)")))?;
     Ok(fe)
 }
 

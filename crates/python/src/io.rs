@@ -4,7 +4,7 @@
 use crate::array::{columns, complex_array, cube_shape, frames_of};
 use crate::cfg::PyRadarConfig;
 use crate::errors::{failure, input};
-use egoradar_bench::capture::{CaptureError, Staged};
+use egoradar_bench::capture::{CaptureError, MAX_SIDECAR_BYTES, Staged};
 use egoradar_bench::truth_csv::{TRUTH_CSV_HEADER, read_truth_csv};
 use egoradar_radar::imu::read_imu_csv;
 use egoradar_radar::{BinReader, BinWriter, Complex32, FrameShape, RadarConfig};
@@ -12,9 +12,6 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
-
-/// Largest `imu.csv` or `truth.csv` read (bytes), as `egoradar estimate`'s limit.
-const MAX_SIDECAR_BYTES: u64 = 256 << 20;
 
 /// Every whole frame of a `.bin`, and the warning about a last frame cut short.
 fn read_frames(
@@ -215,27 +212,13 @@ pub(crate) fn read_capture<'py>(
     let p_truth = dir.join("truth.csv");
     match sidecar(&p_truth)? {
         Some(f) => {
-            let text = {
-                let mut s = String::new();
-                std::io::Read::read_to_string(&mut BufReader::new(f), &mut s)
-                    .map_err(|e| input(format!("{}: {e}", p_truth.display())))?;
-                s
-            };
-            // The capture writer's reader checks every field (and names the line and column);
-            // the values it accepted are then read as the columns of its header.
-            read_truth_csv(text.as_bytes(), &p_truth.display().to_string()).map_err(input)?;
-            let rows: Vec<[f64; 21]> = text
-                .lines()
-                .skip(1)
-                .filter(|l| !l.trim().is_empty())
-                .map(|l| {
-                    let mut r = [0.0; 21];
-                    for (k, v) in l.trim_end_matches('\r').split(',').enumerate() {
-                        r[k] = v.trim().parse().unwrap_or(f64::NAN);
-                    }
-                    r
-                })
-                .collect();
+            // The capture writer's reader (it checks every field and names the line and column).
+            let rows: Vec<[f64; 21]> =
+                read_truth_csv(BufReader::new(f), &p_truth.display().to_string())
+                    .map_err(input)?
+                    .values()
+                    .map(|r| r.values())
+                    .collect();
             let t = PyDict::new(py);
             t.set_item("frame", columns(py, TRUTH_CSV_HEADER, &rows)?)?;
             out.set_item("truth", t)?;

@@ -13,7 +13,7 @@ use super::convert::{PacketArgs, load_cfg, open_frames, warn_offset_binary};
 use crate::fail::bad_input;
 use anyhow::Context;
 use clap::Args;
-use egoradar_bench::capture::Staged;
+use egoradar_bench::capture::{MAX_SIDECAR_BYTES, Staged};
 use egoradar_bench::record::RunRecorder;
 use egoradar_bench::truth_csv::{TruthRow, read_truth_csv};
 use egoradar_estimator::{FramePipeline, SpeedEstimator, make_estimator};
@@ -78,9 +78,6 @@ pub struct EstimateArgs {
     #[arg(long, value_enum, default_value_t = super::Cfar::Ca)]
     cfar: super::Cfar,
 }
-
-/// Largest `imu.csv` or `truth.csv` read (bytes): both are read whole (≈ 1 sample per 60 B).
-const MAX_SIDECAR_BYTES: u64 = 256 << 20;
 
 /// Read `truth.csv` with the capture writer's reader (`egoradar_bench::truth_csv`); a
 /// malformed file is bad input.

@@ -31,9 +31,7 @@ impl Cfar {
         let mut fe = FrontEndConfig::default();
         fe.cfar.kind = match self {
             Cfar::Ca => CfarKind::CellAveraging,
-            Cfar::Os => CfarKind::OrderedStatistic {
-                rank_fraction: 0.75,
-            },
+            Cfar::Os => CfarKind::OS_DEFAULT,
         };
         fe
     }

@@ -17,6 +17,23 @@ pub enum CfarKind {
     },
 }
 
+impl CfarKind {
+    /// OS-CFAR at rank 0.75 of the training cells, the customary rank (Rohling 1983): the
+    /// detector users select as `os` (`--cfar os`, the Python package's `cfar="os"`).
+    pub const OS_DEFAULT: CfarKind = CfarKind::OrderedStatistic {
+        rank_fraction: 0.75,
+    };
+
+    /// The detector by the name users give it: `ca` or `os` ([`Self::OS_DEFAULT`]).
+    pub fn from_name(name: &str) -> Option<CfarKind> {
+        match name {
+            "ca" => Some(CfarKind::CellAveraging),
+            "os" => Some(CfarKind::OS_DEFAULT),
+            _ => None,
+        }
+    }
+}
+
 /// CFAR parameters (cells on each side of the cell under test).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CfarParams {
