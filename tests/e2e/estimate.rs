@@ -46,7 +46,7 @@ fn capture(dir: &Path) -> f64 {
     let f = std::fs::File::create(dir.join("adc_data.bin")).unwrap();
     let mut w = BinWriter::new(std::io::BufWriter::new(f), &cfg).unwrap();
     let mut frame = AdcFrame::zeros(0, FrameShape::from(&cfg));
-    let mut truth = format!("{}\n", egoradar_bench::truth_csv::TRUTH_CSV_HEADER);
+    let mut truth = format!("{}\n", egoradar_bench::TRUTH_CSV_HEADER);
     for i in 0..3u64 {
         frame.index = i;
         syn.synthesize_frame(i, &src, 1, &mut frame).unwrap();

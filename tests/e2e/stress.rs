@@ -33,7 +33,7 @@ fn sweep_crossing(csv: &str) -> f64 {
         .filter_map(|l| {
             let f: Vec<&str> = l.split(',').collect();
             let (frames, estimated): (f64, f64) = (f[2].parse().ok()?, f[3].parse().ok()?);
-            let mae = if estimated < egoradar_bench::stress::MIN_COVERAGE * frames {
+            let mae = if estimated < egoradar_bench::STRESS_MIN_COVERAGE * frames {
                 f64::INFINITY
             } else {
                 f[4].parse().ok()?

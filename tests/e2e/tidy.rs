@@ -15,6 +15,11 @@
 //!   string literals do not count — except the ones of [`UNUSED_ALLOWED`]; a `[dependencies]`
 //!   entry used only by test code belongs in `[dev-dependencies]`; a dev-dependency that
 //!   repeats a normal one adds nothing; every `[workspace.dependencies]` entry is used.
+//! - A curated API: a library's `pub mod`s are exactly the "public modules" of its code-map row
+//!   (every other module is private and the crate root re-exports what callers use), and its
+//!   `lib.rs` turns on `unreachable_pub`, so `pub` inside a private module means "re-exported
+//!   at the root" — `cargo doc` then shows what the root exports and those modules, nothing
+//!   else.
 //!
 //! The checker runs on the real workspace and on hand-written metadata fixtures, each breaking
 //! one invariant, which it must report.
@@ -329,11 +334,14 @@ struct Row {
     dir: String,
     package: String,
     depends_on: BTreeSet<String>,
+    /// The crate's public modules (`pub mod` in `lib.rs`): the fourth cell, `—` for none.
+    pub_mods: BTreeSet<String>,
 }
 
 /// The "Code map" table of `docs/ARCHITECTURE.md`: rows `` | `crates/X` (`package`) | owns |
 /// depends on | `` where "depends on" is `—`, a list of `` `X` `` (the directory's last part),
-/// "all above" (every row above) or "all" (every other row).
+/// "all above" (every row above) or "all" (every other row); an optional fourth cell lists the
+/// crate's public modules (`` `m` `` each, `—` or absent for none).
 fn code_map(md: &str) -> Result<Vec<Row>, String> {
     let section = md
         .split("\n## ")
@@ -355,16 +363,19 @@ fn code_map(md: &str) -> Result<Vec<Row>, String> {
         let [dir, package] = &ticked(name)[..] else {
             return Err(format!("not `` `crates/X` (`package`) ``: {name}"));
         };
-        raw.push((dir.clone(), package.clone(), deps.to_string()));
+        let pub_mods: BTreeSet<String> = cells
+            .get(4)
+            .map_or_else(BTreeSet::new, |c| ticked(c).into_iter().collect());
+        raw.push((dir.clone(), package.clone(), deps.to_string(), pub_mods));
     }
     if raw.is_empty() {
         return Err("no crate rows in the code map".into());
     }
     let short = |dir: &str| dir.rsplit('/').next().unwrap().to_string();
     let by_short: BTreeMap<String, String> =
-        raw.iter().map(|(d, p, _)| (short(d), p.clone())).collect();
+        raw.iter().map(|(d, p, ..)| (short(d), p.clone())).collect();
     let mut rows = Vec::new();
-    for (i, (dir, package, deps)) in raw.iter().enumerate() {
+    for (i, (dir, package, deps, pub_mods)) in raw.iter().enumerate() {
         let depends_on = match deps.as_str() {
             "—" => BTreeSet::new(),
             "all above" => raw[..i].iter().map(|r| r.1.clone()).collect(),
@@ -387,9 +398,47 @@ fn code_map(md: &str) -> Result<Vec<Row>, String> {
             dir: dir.clone(),
             package: package.clone(),
             depends_on,
+            pub_mods: pub_mods.clone(),
         });
     }
     Ok(rows)
+}
+
+/// The curated-API rule for one library root (`code`: `lib.rs` without comments and strings):
+/// its `pub mod`s are the code map's public modules, and it turns on `unreachable_pub`.
+fn curated_api(krate: &str, code: &str, listed: &BTreeSet<String>) -> Vec<String> {
+    let mut v = Vec::new();
+    let declared: BTreeSet<String> = code
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("pub mod "))
+        .map(|rest| {
+            rest.chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect::<String>()
+        })
+        .collect();
+    for m in declared.difference(listed) {
+        v.push(format!(
+            "{krate}: `pub mod {m}` is not a public module of its docs/ARCHITECTURE.md row (make it private and re-export what callers use, or list it)"
+        ));
+    }
+    for m in listed.difference(&declared) {
+        v.push(format!(
+            "{krate}: docs/ARCHITECTURE.md lists public module `{m}`, which lib.rs does not declare `pub mod`"
+        ));
+    }
+    let lint_on = code.split("#![").skip(1).any(|a| {
+        (a.starts_with("warn(") || a.starts_with("deny(") || a.starts_with("forbid("))
+            && a.split(')')
+                .next()
+                .is_some_and(|l| l.contains("unreachable_pub"))
+    });
+    if !lint_on {
+        v.push(format!(
+            "{krate}: src/lib.rs does not turn on `unreachable_pub` (`#![warn(unreachable_pub)]`)"
+        ));
+    }
+    v
 }
 
 fn matches(pattern: &str, name: &str) -> bool {
@@ -658,6 +707,12 @@ fn check(ws: &Workspace, allowed: &Allowed) -> Vec<String> {
                 "{}: in {}, but docs/ARCHITECTURE.md says {}",
                 c.name, c.dir, row.dir
             ));
+        }
+        if let Some(lib) = sources
+            .get(&c.name)
+            .and_then(|f| f.iter().find(|f| f.path == "src/lib.rs"))
+        {
+            v.extend(curated_api(&c.name, &code_only(&lib.text), &row.pub_mods));
         }
         let me = rank[c.name.as_str()];
         // Workspace dependencies: exactly the row's (normal), up the table (dev, build).
@@ -944,10 +999,10 @@ fn tidy_names_a_feature_only_the_test_build_turns_on() {
 
 /// The code map of a three-crate fixture workspace.
 const FIXTURE_MD: &str = "# Architecture\n\n## Code map\n\n\
-| crate | owns | depends on |\n|---|---|---|\n\
-| `crates/radar` (`egoradar-radar`) | formats | — |\n\
-| `crates/viz` (`egoradar-viz`) | recordings | `radar` |\n\
-| `crates/cli` (`egoradar`) | the binary | all above |\n\n## Invariants\n";
+| crate | owns | depends on | public modules |\n|---|---|---|---|\n\
+| `crates/radar` (`egoradar-radar`) | formats | — | — |\n\
+| `crates/viz` (`egoradar-viz`) | recordings | `radar` | `model` |\n\
+| `crates/cli` (`egoradar`) | the binary | all above | — |\n\n## Invariants\n";
 
 /// No exceptions but one unused dependency of the binary.
 const FIXTURE_ALLOWED: Allowed = Allowed {
@@ -997,7 +1052,7 @@ fn fixture(edit: impl FnOnce(&mut Value)) -> Workspace<'static> {
                 src(
                     "src/lib.rs",
                     Role::Lib,
-                    "//! Formats.\n#[derive(serde::Serialize)]\npub struct Cfg;\n#[cfg(test)]\nmod tests {\n    fn pid() -> u32 { std::process::id() }\n}\n",
+                    "//! Formats.\n#![warn(unreachable_pub)]\n#[derive(serde::Serialize)]\npub struct Cfg;\n#[cfg(test)]\nmod tests {\n    fn pid() -> u32 { std::process::id() }\n}\n",
                 ),
                 src("tests/t.rs", Role::Test, "use proptest::prelude::*;\n"),
             ],
@@ -1007,7 +1062,7 @@ fn fixture(edit: impl FnOnce(&mut Value)) -> Workspace<'static> {
             vec![src(
                 "src/lib.rs",
                 Role::Lib,
-                "//! Never `process::exit` here.\nuse egoradar_radar::Cfg;\npub fn f(c: &Cfg) -> char { re_sdk::log(\"std::process::exit\", c); '\"' }\n",
+                "//! Never `process::exit` here.\n#![warn(missing_docs, unreachable_pub)]\npub mod model {}\nuse egoradar_radar::Cfg;\npub fn f(c: &Cfg) -> char { re_sdk::log(\"std::process::exit\", c); '\"' }\n",
             )],
         ),
         (
@@ -1086,7 +1141,7 @@ fn tidy_finds_a_dependency_against_the_table() {
     );
     // A crate missing from the table ("all above" then leaves out viz too).
     let md = FIXTURE_MD.replace(
-        "| `crates/viz` (`egoradar-viz`) | recordings | `radar` |\n",
+        "| `crates/viz` (`egoradar-viz`) | recordings | `radar` | `model` |\n",
         "",
     );
     ws.architecture_md = &md;
@@ -1103,6 +1158,32 @@ fn tidy_finds_a_dependency_against_the_table() {
     assert_eq!(
         check(&ws, &FIXTURE_ALLOWED),
         ["egoradar-viz: in crates/viz, but docs/ARCHITECTURE.md says crates/view"]
+    );
+}
+
+#[test]
+fn tidy_finds_an_uncurated_api() {
+    // A public module the table does not list, and one it lists that is gone.
+    let mut ws = fixture(|_| {});
+    append(&mut ws, "egoradar-radar", 0, "pub mod parse;\n");
+    let src = &mut ws.sources.get_mut("egoradar-viz").unwrap()[0].text;
+    *src = src.replace("pub mod model {}", "mod model {}");
+    assert_eq!(
+        check(&ws, &FIXTURE_ALLOWED),
+        [
+            "egoradar-radar: `pub mod parse` is not a public module of its docs/ARCHITECTURE.md row (make it private and re-export what callers use, or list it)",
+            "egoradar-viz: docs/ARCHITECTURE.md lists public module `model`, which lib.rs does not declare `pub mod`",
+        ]
+    );
+    // The lint off (or only in a comment).
+    let mut ws = fixture(|_| {});
+    let src = &mut ws.sources.get_mut("egoradar-radar").unwrap()[0].text;
+    *src = src.replace("#![warn(unreachable_pub)]", "// #![warn(unreachable_pub)]");
+    assert_eq!(
+        check(&ws, &FIXTURE_ALLOWED),
+        [
+            "egoradar-radar: src/lib.rs does not turn on `unreachable_pub` (`#![warn(unreachable_pub)]`)"
+        ]
     );
 }
 
@@ -1131,7 +1212,7 @@ fn tidy_finds_reserved_crates_and_process_outside_cli() {
         [
             "egoradar-radar: depends on anyhow ([dependencies]): `anyhow` lives in `cli` only",
             "egoradar-radar: depends on rapier3d-f64 ([dev-dependencies]): rapier stays inside `scene` (`signal` knows nothing of rapier)",
-            "egoradar-radar: src/lib.rs:9: std::process outside `cli` and test code: Ok(std::process::id())",
+            "egoradar-radar: src/lib.rs:10: std::process outside `cli` and test code: Ok(std::process::id())",
             "egoradar: depends on re_chunk ([dependencies]): only `viz` imports rerun",
         ]
     );
@@ -1150,7 +1231,7 @@ fn tidy_finds_reserved_crates_and_process_outside_cli() {
     assert_eq!(
         check(&ws, &allowed),
         [
-            "egoradar-viz: src/lib.rs:5: std::process outside `cli` and test code: fn g() { std::process::exit(1) }"
+            "egoradar-viz: src/lib.rs:7: std::process outside `cli` and test code: fn g() { std::process::exit(1) }"
         ]
     );
 }

@@ -32,11 +32,12 @@ pub struct PairedInterval {
 
 impl PairedInterval {
     /// True when the whole interval lies below zero: `a` is smaller than `b` beyond chance.
-    pub fn a_smaller(&self) -> bool {
+    pub(crate) fn a_smaller(&self) -> bool {
         self.hi < 0.0
     }
     /// True when the whole interval lies above zero: `a` is larger than `b` beyond chance.
-    pub fn a_larger(&self) -> bool {
+    #[cfg(test)]
+    pub(crate) fn a_larger(&self) -> bool {
         self.lo > 0.0
     }
 }
@@ -46,7 +47,7 @@ impl PairedInterval {
 /// `a` and `b` must have the same length (pair `i` is frame `i` measured both ways); returns
 /// `None` when they differ, when there are no pairs, when any value is not finite, or when
 /// `confidence` is not inside (0, 1) or `resamples` is 0.
-pub fn paired_mean_diff(
+pub(crate) fn paired_mean_diff(
     a: &[f64],
     b: &[f64],
     resamples: usize,

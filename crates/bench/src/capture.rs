@@ -5,14 +5,14 @@
 //! when the whole capture succeeded, `meta.json` last: an interrupted run leaves no file that
 //! looks complete. Memory is bounded: one frame is held at a time.
 
-use egoradar_radar::{AdcFrame, BinWriter, FrameShape, imu};
+use egoradar_radar::{AdcFrame, BinWriter, FrameShape, write_imu_csv};
 use egoradar_scene::{Scene, SimWorld};
 use egoradar_signal::Synthesizer;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-pub use crate::truth_csv::{TRUTH_CHIRPS_CSV_HEADER, TRUTH_CSV_HEADER};
+pub(crate) use crate::truth_csv::{TRUTH_CHIRPS_CSV_HEADER, TRUTH_CSV_HEADER};
 
 /// Largest `imu.csv` or `truth.csv` a reader of a capture reads (bytes): both are read whole
 /// (≈ 60 B per IMU sample), so a larger one is refused rather than loaded.
@@ -77,7 +77,7 @@ pub struct CaptureMeta {
 }
 
 /// FNV-1a, 64 bit, over bytes (a stable content hash; not cryptographic).
-pub fn fnv1a64(parts: &[&[u8]]) -> u64 {
+pub(crate) fn fnv1a64(parts: &[&[u8]]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for p in parts {
         for &b in *p {
@@ -268,7 +268,7 @@ pub fn write_capture(
     let samples = world.imu_samples(0.0, t_end);
     let p_imu = st.tmp("imu.csv");
     let mut imu_w = st.create("imu.csv")?;
-    imu::write_imu_csv(&mut imu_w, &samples).map_err(io_err(&p_imu))?;
+    write_imu_csv(&mut imu_w, &samples).map_err(io_err(&p_imu))?;
     finish(imu_w, &p_imu)?;
 
     let frames_without_echo = snrs.iter().filter(|s| **s == f64::NEG_INFINITY).count() as u64;

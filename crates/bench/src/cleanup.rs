@@ -19,7 +19,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard};
 
 /// Environment variable carrying a unique token into every external and its descendants.
-pub const TOKEN_ENV: &str = "EGORADAR_EXTERNAL_TOKEN";
+pub(crate) const TOKEN_ENV: &str = "EGORADAR_EXTERNAL_TOKEN";
 
 /// Something to undo on interruption.
 #[derive(Debug, Clone)]
@@ -58,7 +58,7 @@ fn lock() -> MutexGuard<'static, Registry> {
 /// A registration; dropping it forgets the item (its owner has committed or removed it).
 #[derive(Debug)]
 #[must_use = "dropping the registration forgets the item at once"]
-pub struct Registration(u64);
+pub(crate) struct Registration(u64);
 
 impl Drop for Registration {
     fn drop(&mut self) {
@@ -82,7 +82,7 @@ fn register<T, E>(
 
 /// Create an output file with `create` and register `path` for removal on interruption (a
 /// staged `.partial` file, an unfinished recording).
-pub fn staged_file<T, E>(
+pub(crate) fn staged_file<T, E>(
     path: &Path,
     create: impl FnOnce() -> Result<T, E>,
 ) -> Result<(T, Registration), E> {
@@ -91,7 +91,7 @@ pub fn staged_file<T, E>(
 
 /// Create a staging/temporary directory with `create` and register `path` for removal (with
 /// its contents) on interruption.
-pub fn staged_tree<T, E>(
+pub(crate) fn staged_tree<T, E>(
     path: &Path,
     create: impl FnOnce() -> Result<T, E>,
 ) -> Result<(T, Registration), E> {
@@ -100,7 +100,7 @@ pub fn staged_tree<T, E>(
 
 /// Like [`staged_tree`] for a directory whose name is known only once made (a `TempDir`):
 /// `create` returns the value and the path to register.
-pub fn staged_tree_with<T, E>(
+pub(crate) fn staged_tree_with<T, E>(
     create: impl FnOnce() -> Result<(T, PathBuf), E>,
 ) -> Result<(T, Registration), E> {
     let mut r = lock();
@@ -113,7 +113,7 @@ pub fn staged_tree_with<T, E>(
 
 /// Create an output directory with `create` (which returns whether it made it) and, when it
 /// did, register it for removal on interruption if it is still empty then.
-pub fn created_dir<E>(
+pub(crate) fn created_dir<E>(
     path: &Path,
     create: impl FnOnce() -> Result<bool, E>,
 ) -> Result<Option<Registration>, E> {
@@ -122,7 +122,7 @@ pub fn created_dir<E>(
 }
 
 /// A fresh token for an external's environment ([`TOKEN_ENV`]).
-pub fn new_token() -> String {
+pub(crate) fn new_token() -> String {
     format!(
         "{}-{}",
         std::process::id(),
@@ -132,7 +132,7 @@ pub fn new_token() -> String {
 
 /// Spawn a child with `spawn` (which must put it in its own process group, pgid = its pid,
 /// and give it `TOKEN_ENV=token`) and register the group for killing on interruption.
-pub fn spawned_group(
+pub(crate) fn spawned_group(
     token: &str,
     spawn: impl FnOnce() -> std::io::Result<std::process::Child>,
 ) -> std::io::Result<(std::process::Child, Registration)> {
@@ -152,7 +152,7 @@ pub fn spawned_group(
 
 /// Pids of live processes whose environment holds `TOKEN_ENV=token` (Linux `/proc`; empty
 /// elsewhere or when unreadable).
-pub fn pids_with_token(token: &str) -> Vec<u32> {
+pub(crate) fn pids_with_token(token: &str) -> Vec<u32> {
     let needle = format!("{TOKEN_ENV}={token}");
     let me = std::process::id();
     let Ok(dir) = std::fs::read_dir("/proc") else {
@@ -177,7 +177,7 @@ pub fn pids_with_token(token: &str) -> Vec<u32> {
 
 /// Kill process groups and single processes with SIGKILL through the shell's `kill` builtin
 /// (no `unsafe` signal call needed). Returns whether `kill` reported success for all.
-pub fn kill(groups: &[u32], pids: &[u32]) -> bool {
+pub(crate) fn kill(groups: &[u32], pids: &[u32]) -> bool {
     if groups.is_empty() && pids.is_empty() {
         return true;
     }
@@ -196,7 +196,7 @@ pub fn kill(groups: &[u32], pids: &[u32]) -> bool {
 }
 
 /// Kill the external group `pgid` and every process still carrying its `token`.
-pub fn kill_external(pgid: u32, token: &str) -> bool {
+pub(crate) fn kill_external(pgid: u32, token: &str) -> bool {
     let ok = kill(&[pgid], &[]);
     let stray = pids_with_token(token);
     kill(&[], &stray);

@@ -245,7 +245,7 @@ pub fn compare(
 }
 
 /// Regression when the whole interval is above `tol`, improvement when below `−tol`.
-pub fn classify(ci: &PairedInterval, tol_m_s: f64) -> Change {
+pub(crate) fn classify(ci: &PairedInterval, tol_m_s: f64) -> Change {
     if ci.lo > tol_m_s {
         Change::Regression
     } else if ci.hi < -tol_m_s {
@@ -271,13 +271,11 @@ mod tests {
                     platform: "ugv",
                 };
                 let truth = 0.2 + 0.001 * f as f64;
-                let mut r = ResultRow::without_estimate(
+                let mut r = ResultRow::pending(
                     tag,
                     f,
                     0.1 * f as f64,
-                    truth,
-                    [0.0, truth, 0.0],
-                    0.0,
+                    crate::results::RowTruth::from_velocity([0.0, truth, 0.0]),
                     method,
                     None,
                 );

@@ -10,7 +10,7 @@ use std::collections::BTreeSet;
 use std::fmt::Write;
 
 /// The estimand, in one paragraph (also the definition the bench scores against).
-pub const ESTIMAND: &str = "**What is estimated.** A frame's velocity is the mean, over the frame's \
+pub(crate) const ESTIMAND: &str = "**What is estimated.** A frame's velocity is the mean, over the frame's \
 active chirps (every loop × chirp, each at its ramp start), of the 3-D velocity of the radar's \
 array reference point (RX1's phase centre), each chirp's velocity taken in that chirp's radar axes \
 (x right, y boresight, z up). A Doppler FFT, a phase slope or a Doppler fit over the frame measures \
@@ -39,7 +39,7 @@ fn mm(v: Option<f64>) -> String {
 }
 
 /// Render the section.
-pub fn render_estimand(rows: &[ResultRow], methods: &[String]) -> String {
+pub(crate) fn render_estimand(rows: &[ResultRow], methods: &[String]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,

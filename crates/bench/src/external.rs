@@ -48,15 +48,15 @@ use std::time::{Duration, Instant};
 /// Default time an external may run on one scene (s).
 pub const DEFAULT_TIMEOUT_S: f64 = 120.0;
 /// Header of a speed-only output.
-pub const HEADER_SPEED: &str = "frame,speed_m_s";
+pub(crate) const HEADER_SPEED: &str = "frame,speed_m_s";
 /// Header of an output with the velocity vector.
-pub const HEADER_VELOCITY: &str = "frame,speed_m_s,vx_m_s,vy_m_s,vz_m_s";
+pub(crate) const HEADER_VELOCITY: &str = "frame,speed_m_s,vx_m_s,vy_m_s,vz_m_s";
 /// Optional last column of either header: the external's own σ of its speed (m/s).
-pub const SIGMA_COLUMN: &str = "sigma_speed_m_s";
+pub(crate) const SIGMA_COLUMN: &str = "sigma_speed_m_s";
 /// Status of a frame the external did not report.
-pub const NO_ESTIMATE: &str = "external: no estimate for this frame";
+pub(crate) const NO_ESTIMATE: &str = "external: no estimate for this frame";
 /// The environment variable holding the capture directory.
-pub const CAPTURE_DIR_ENV: &str = "EGORADAR_CAPTURE_DIR";
+pub(crate) const CAPTURE_DIR_ENV: &str = "EGORADAR_CAPTURE_DIR";
 /// Stdout beyond this many bytes is an error (a runaway program must not exhaust memory).
 const MAX_STDOUT_BYTES: usize = 64 << 20;
 /// Bytes of stderr kept (its tail) for the status line.
@@ -172,7 +172,7 @@ pub struct ExternalEstimate {
 /// Where an external's output breaks the contract (1-based line of stdout).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("line {line}{}: {msg}", column.as_ref().map_or(String::new(), |c| format!(", column {c}")))]
-pub struct Malformed {
+pub(crate) struct Malformed {
     /// 1-based line.
     pub line: usize,
     /// Column name, when one field is at fault.
@@ -183,7 +183,7 @@ pub struct Malformed {
 
 /// Why an external gave nothing for a scene (the status of each of its frames).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ExternalFailure {
+pub(crate) enum ExternalFailure {
     /// The capture could not be written.
     #[error("external capture failed: {0}")]
     Capture(String),
@@ -221,7 +221,10 @@ fn bad(line: usize, column: Option<&str>, msg: String) -> Malformed {
 }
 
 /// Parse an external's stdout for a scene of `frames` frames (contract in the module doc).
-pub fn parse_output(text: &str, frames: u64) -> Result<BTreeMap<u64, ExternalEstimate>, Malformed> {
+pub(crate) fn parse_output(
+    text: &str,
+    frames: u64,
+) -> Result<BTreeMap<u64, ExternalEstimate>, Malformed> {
     let mut lines = text
         .split('\n')
         .enumerate()
@@ -500,7 +503,7 @@ fn last_line(tail: &[u8]) -> Option<String> {
 }
 
 /// Run one external and interpret its output for a scene of `frames` frames.
-pub fn run_external(
+pub(crate) fn run_external(
     spec: &ExternalSpec,
     dir: &Path,
     frames: u64,
@@ -619,7 +622,7 @@ fn rows_of(
 }
 
 /// Run one scene: the built-in methods, then every external in order on one capture.
-pub fn run_scene_with_externals(
+pub(crate) fn run_scene_with_externals(
     entry: &SuiteEntry,
     opts: &RunOptions,
     ext: &ExternalOptions,

@@ -17,15 +17,15 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// Fraction of a group's frames a method must estimate to be ranked.
-pub const MIN_COVERAGE: f64 = 0.8;
+pub(crate) const MIN_COVERAGE: f64 = 0.8;
 /// Two-sided confidence level of the paired intervals.
-pub const CONFIDENCE: f64 = 0.95;
+pub(crate) const CONFIDENCE: f64 = 0.95;
 /// Seed of every bootstrap in the findings (the report is a pure function of the rows).
 const SEED: u64 = 0x16_f1_4d_00;
 
 /// One method's standing in a group.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Standing {
+pub(crate) struct Standing {
     /// Method name.
     pub method: String,
     /// Its statistics over the group.
@@ -44,7 +44,7 @@ impl Standing {
 /// The leader against one rival: the interval of `mean(|e_leader| − |e_rival|)` (m/s) over the
 /// frames both estimated (`None`: fewer than two such frames).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Duel {
+pub(crate) struct Duel {
     /// The rival.
     pub rival: Standing,
     /// The paired interval.
@@ -61,7 +61,7 @@ impl Duel {
 // A few verdicts per report: the size of the largest variant does not matter.
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
-pub enum Verdict {
+pub(crate) enum Verdict {
     /// No method has an estimate in the group.
     NoEstimate,
     /// No method estimates ≥ [`MIN_COVERAGE`] of the frames; `best` estimates the most.
@@ -120,7 +120,7 @@ fn duel(rows: &[&ResultRow], leader: &Standing, rival: &Standing, seed: u64) -> 
 }
 
 /// The standings of `methods` over `rows` (one group's rows, any methods).
-pub fn standings(rows: &[&ResultRow], methods: &[String]) -> Vec<Standing> {
+pub(crate) fn standings(rows: &[&ResultRow], methods: &[String]) -> Vec<Standing> {
     methods
         .iter()
         .map(|m| Standing {
@@ -133,7 +133,7 @@ pub fn standings(rows: &[&ResultRow], methods: &[String]) -> Vec<Standing> {
 
 /// Apply the rule to one group's rows. `seed` feeds the bootstraps (the caller derives it from
 /// the group, so that every group has its own stream and the report stays reproducible).
-pub fn verdict(rows: &[&ResultRow], methods: &[String], seed: u64) -> Verdict {
+pub(crate) fn verdict(rows: &[&ResultRow], methods: &[String], seed: u64) -> Verdict {
     let st = standings(rows, methods);
     if st.iter().all(|s| s.stats.estimated == 0) {
         return Verdict::NoEstimate;
@@ -210,7 +210,7 @@ fn ci(i: &Option<PairedInterval>) -> String {
 }
 
 /// A seed per group name (FNV-1a), mixed with [`SEED`].
-pub fn group_seed(name: &str) -> u64 {
+pub(crate) fn group_seed(name: &str) -> u64 {
     name.bytes().fold(0xcbf2_9ce4_8422_2325u64 ^ SEED, |h, b| {
         (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
     })
@@ -218,7 +218,7 @@ pub fn group_seed(name: &str) -> u64 {
 
 /// What the verdict's method is (for counting): `Some(method)` for a win.
 #[cfg(test)]
-pub fn winner(v: &Verdict) -> Option<&str> {
+pub(crate) fn winner(v: &Verdict) -> Option<&str> {
     match v {
         Verdict::Win { leader, .. } => Some(&leader.method),
         _ => None,
@@ -227,7 +227,12 @@ pub fn winner(v: &Verdict) -> Option<&str> {
 
 /// The sentence for one group (no trailing period), e.g.
 /// `High: **phase-lsq wins** (phase-lsq 0.52 mm/s on 30/30; closest kellner …)`.
-pub fn describe(group: &str, rows: &[&ResultRow], methods: &[String], v: &Verdict) -> String {
+pub(crate) fn describe(
+    group: &str,
+    rows: &[&ResultRow],
+    methods: &[String],
+    v: &Verdict,
+) -> String {
     let mut s = match v {
         Verdict::NoEstimate => format!("{group}: no method has an estimate"),
         Verdict::Uncovered { best } => format!(
@@ -299,13 +304,11 @@ mod tests {
                     label: "s",
                     platform: "ugv",
                 };
-                let mut r = ResultRow::without_estimate(
+                let mut r = ResultRow::pending(
                     tag,
                     f,
                     0.1 * f as f64,
-                    1.0,
-                    [0.0, 1.0, 0.0],
-                    0.0,
+                    crate::results::RowTruth::from_velocity([0.0, 1.0, 0.0]),
                     m,
                     None,
                 );

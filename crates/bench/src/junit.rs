@@ -14,7 +14,7 @@ use std::fmt::Write;
 
 /// Escape text for an XML attribute or element (`& < > " '`, and control characters other
 /// than tab/newline, which XML 1.0 cannot carry, as `?`).
-pub fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {

@@ -157,7 +157,7 @@ impl Bound {
 }
 
 /// A value in its metric's unit, for messages: `20.00 mm/s`, `0.900`, `3.1 ms`.
-pub fn fmt_value(metric: Metric, v: f64) -> String {
+pub(crate) fn fmt_value(metric: Metric, v: f64) -> String {
     match metric {
         Metric::Mae | Metric::P90 => format!("{v:.2} mm/s"),
         Metric::Coverage | Metric::Coverage2Sigma => format!("{v:.3}"),
@@ -444,7 +444,7 @@ fn row_sigma_m_s(row: &ResultRow) -> Option<f64> {
 /// Fraction of the rows with an estimate and a σ whose |error| ≤ 2σ, and how many had both.
 /// The error is against what the method estimated (`ResultRow::estimand_abs_error_m_s`: the
 /// horizontal speed when it reports v_z as not observed), as in the report's calibration.
-pub fn coverage_2sigma<'a>(
+pub(crate) fn coverage_2sigma<'a>(
     rows: impl IntoIterator<Item = &'a ResultRow>,
     sigma_m_s: impl Fn(&ResultRow) -> Option<f64>,
 ) -> (Option<f64>, usize) {

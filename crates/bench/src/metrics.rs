@@ -5,7 +5,7 @@ use crate::results::ResultRow;
 
 /// Statistics of one method over one group of frames.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct ErrorStats {
+pub(crate) struct ErrorStats {
     /// Frames in the group.
     pub frames: usize,
     /// Frames with an estimate.
@@ -37,7 +37,7 @@ pub struct ErrorStats {
 
 impl ErrorStats {
     /// Fraction of frames with an estimate.
-    pub fn coverage(&self) -> f64 {
+    pub(crate) fn coverage(&self) -> f64 {
         if self.frames == 0 {
             0.0
         } else {
@@ -47,7 +47,7 @@ impl ErrorStats {
 }
 
 /// Percentile by linear interpolation between order statistics (`q` in 0..=1) of sorted data.
-pub fn percentile_sorted(sorted: &[f64], q: f64) -> Option<f64> {
+pub(crate) fn percentile_sorted(sorted: &[f64], q: f64) -> Option<f64> {
     if sorted.is_empty() {
         return None;
     }
@@ -63,7 +63,7 @@ pub fn percentile_sorted(sorted: &[f64], q: f64) -> Option<f64> {
 }
 
 /// Statistics of the rows given (all of one method).
-pub fn stats<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> ErrorStats {
+pub(crate) fn stats<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> ErrorStats {
     let mut frames = 0;
     let mut errs = Vec::new();
     // (error², CRB²) of the estimated frames that have a bound.
@@ -124,7 +124,7 @@ pub fn stats<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> ErrorStats {
 }
 
 /// Signed error (m/s) of the estimand ([`ResultRow::estimand_abs_error_m_s`]).
-pub fn signed_estimand_error(r: &ResultRow) -> Option<f64> {
+pub(crate) fn signed_estimand_error(r: &ResultRow) -> Option<f64> {
     let s = r.speed_m_s?;
     let planar = r.vx_m_s.is_some() && r.vz_m_s.is_none();
     let truth = if planar {
@@ -137,7 +137,7 @@ pub fn signed_estimand_error(r: &ResultRow) -> Option<f64> {
 
 /// The "ok" rows that should not be: a speed above the row's radar's v_max (`v_max_of`, when
 /// known), or an estimand error beyond `10·σ` of the method's own σ.
-pub fn implausible_ok<'a>(
+pub(crate) fn implausible_ok<'a>(
     rows: &'a [ResultRow],
     v_max_of: &dyn Fn(&ResultRow) -> Option<f64>,
 ) -> Vec<&'a ResultRow> {
@@ -167,7 +167,7 @@ mod tests {
     }
 
     fn row(truth: f64, est: f64, sigma: f64, vz: bool) -> ResultRow {
-        let mut r = ResultRow::without_estimate(
+        let mut r = ResultRow::pending(
             crate::results::SceneTag {
                 scene: "s",
                 category: "c",
@@ -176,9 +176,7 @@ mod tests {
             },
             0,
             0.0,
-            truth.hypot(0.1),
-            [0.0, truth, 0.1],
-            0.0,
+            crate::results::RowTruth::from_velocity([0.0, truth, 0.1]),
             "m",
             None,
         );

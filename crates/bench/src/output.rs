@@ -123,17 +123,17 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> OutputError + '_ {
 }
 
 /// The paper's reported MAE (m/s) for RadarTrack on real hardware ([`crate::prose::PAPER`]).
-pub mod paper {
+pub(crate) mod paper {
     /// Overall median MAE.
-    pub const OVERALL_MAE_M_S: f64 = 0.02;
+    pub(crate) const OVERALL_MAE_M_S: f64 = 0.02;
     /// UGV at 0.25 m/s.
-    pub const UGV_MAE_M_S: f64 = 0.02;
+    pub(crate) const UGV_MAE_M_S: f64 = 0.02;
     /// UAV at 0.21 m/s.
-    pub const UAV_MAE_M_S: f64 = 0.15;
+    pub(crate) const UAV_MAE_M_S: f64 = 0.15;
     /// Handheld 95 cm stick at 0.35 m/s.
-    pub const HANDHELD_MAE_M_S: f64 = 0.16;
+    pub(crate) const HANDHELD_MAE_M_S: f64 = 0.16;
     /// Table II rows: (label, MAE).
-    pub const TABLE_II: [(&str, f64); 5] = [
+    pub(crate) const TABLE_II: [(&str, f64); 5] = [
         ("3 static", 0.018),
         ("2 static + 1 dynamic", 0.025),
         ("2 static + 2 dynamic", 0.037),
@@ -247,7 +247,7 @@ pub fn standard_tables(rows: &[ResultRow], meta: &RunMeta) -> Vec<Table> {
 }
 
 /// Render `report.md`.
-pub fn render_report(rows: &[ResultRow], meta: &RunMeta) -> String {
+pub(crate) fn render_report(rows: &[ResultRow], meta: &RunMeta) -> String {
     let ms = methods(rows);
     let mut out = String::new();
     out.push_str("# egoradar bench report\n\n");
@@ -361,7 +361,11 @@ pub struct Extras {
 }
 
 /// report.md with `head` inserted after its title line.
-pub fn render_report_with_head(rows: &[ResultRow], meta: &RunMeta, head: Option<&str>) -> String {
+pub(crate) fn render_report_with_head(
+    rows: &[ResultRow],
+    meta: &RunMeta,
+    head: Option<&str>,
+) -> String {
     let report = render_report(rows, meta);
     let Some(head) = head else { return report };
     match report.find("\n\n") {
@@ -571,8 +575,14 @@ mod tests {
             label: "l",
             platform: "ugv",
         };
-        let mut r =
-            ResultRow::without_estimate(tag, 0, 0.05, truth, [0.0, truth, 0.0], 0.0, "m", None);
+        let mut r = ResultRow::pending(
+            tag,
+            0,
+            0.05,
+            crate::results::RowTruth::from_velocity([0.0, truth, 0.0]),
+            "m",
+            None,
+        );
         r.speed_m_s = Some(truth + 0.01);
         r.status = RowStatus::Ok;
         r

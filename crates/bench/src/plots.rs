@@ -14,10 +14,10 @@ mod boxplot;
 mod series;
 mod sweep_fig;
 
-pub use bars::mae_bars;
-pub use boxplot::error_boxplot;
-pub use series::time_series;
-pub use sweep_fig::sweep_plot;
+pub(crate) use bars::mae_bars;
+pub(crate) use boxplot::error_boxplot;
+pub(crate) use series::time_series;
+pub(crate) use sweep_fig::sweep_plot;
 
 use crate::results::ResultRow;
 use plotters::coord::Shift;
@@ -46,12 +46,12 @@ fn ensure_font() {
 }
 
 /// A named group of result rows: its label and its membership test.
-pub type RowGroup = (String, Box<dyn Fn(&ResultRow) -> bool>);
+pub(crate) type RowGroup = (String, Box<dyn Fn(&ResultRow) -> bool>);
 
 /// The colour of a method, the same in every figure: the Okabe–Ito colour-blind-safe palette
 /// (Okabe & Ito, *Color Universal Design*, 2008), one fixed colour per built-in method;
 /// other names (external estimators) get one of the remaining colours by a hash of the name.
-pub fn method_colour(method: &str) -> RGBColor {
+pub(crate) fn method_colour(method: &str) -> RGBColor {
     const EXTRA: [RGBColor; 4] = [
         RGBColor(80, 80, 80),
         RGBColor(170, 140, 0),
@@ -77,7 +77,7 @@ fn fnv(s: &str) -> u64 {
 
 /// A marker shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Marker {
+pub(crate) enum Marker {
     /// Filled circle.
     Circle,
     /// Filled square.
@@ -93,7 +93,7 @@ pub enum Marker {
 }
 
 /// The marker of a method, the same in every figure (so overlapping series stay apart).
-pub fn method_marker(method: &str) -> Marker {
+pub(crate) fn method_marker(method: &str) -> Marker {
     match method {
         "radartrack" => Marker::Circle,
         "phase-lsq" => Marker::Diamond,
@@ -171,7 +171,7 @@ fn draw_edge_mark<DB: DrawingBackend>(
 
 /// How a legend entry is keyed.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Key {
+pub(crate) enum Key {
     /// A filled swatch (bars, boxes); `pale` draws it as a pale fill with an outline.
     Swatch {
         /// Pale fill (e.g. low coverage).
@@ -192,7 +192,7 @@ pub enum Key {
 
 /// One legend entry.
 #[derive(Debug, Clone)]
-pub struct LegendEntry {
+pub(crate) struct LegendEntry {
     /// Label.
     pub label: String,
     /// Colour.
@@ -203,7 +203,7 @@ pub struct LegendEntry {
 
 impl LegendEntry {
     /// An entry.
-    pub fn new(label: impl Into<String>, colour: RGBColor, key: Key) -> Self {
+    pub(crate) fn new(label: impl Into<String>, colour: RGBColor, key: Key) -> Self {
         LegendEntry {
             label: label.into(),
             colour,
@@ -218,7 +218,7 @@ const LEGEND_W: u32 = 200;
 const FOOT_H: u32 = 44;
 
 /// The one legend of every figure: a column of entries in its own area, outside the data.
-pub fn draw_legend<DB: DrawingBackend>(
+pub(crate) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[LegendEntry],
 ) -> DrawResult<DB> {
@@ -288,7 +288,7 @@ pub fn draw_legend<DB: DrawingBackend>(
 }
 
 /// The method entries of a legend (colour and marker of each).
-pub fn method_entries(methods: &[String], with_line: bool) -> Vec<LegendEntry> {
+pub(crate) fn method_entries(methods: &[String], with_line: bool) -> Vec<LegendEntry> {
     methods
         .iter()
         .map(|m| {

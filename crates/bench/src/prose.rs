@@ -6,22 +6,22 @@ use crate::findings::MIN_COVERAGE;
 use crate::results::ResultRow;
 
 /// The paper the bench reproduces, as cited in the report.
-pub const PAPER: &str = "A. Sen, S. Chakraborty, S. Tripathy and S. Chakraborty, \
+pub(crate) const PAPER: &str = "A. Sen, S. Chakraborty, S. Tripathy and S. Chakraborty, \
 \"RadarTrack: Enhancing Ego-Vehicle Speed Estimation with Single-chip mmWave Radar\", \
 arXiv:2504.14495, 2025";
 
 /// The scene categories of the paper's experiments (`speed`, `platform`, `reflectors`).
-pub const PAPER_CATEGORIES: [&str; 3] = ["speed", "platform", "reflectors"];
+pub(crate) const PAPER_CATEGORIES: [&str; 3] = ["speed", "platform", "reflectors"];
 
 /// True when some row belongs to one of the paper's experiment categories.
-pub fn has_paper_scenes(rows: &[ResultRow]) -> bool {
+pub(crate) fn has_paper_scenes(rows: &[ResultRow]) -> bool {
     rows.iter()
         .any(|r| PAPER_CATEGORIES.contains(&r.category.as_str()))
 }
 
 /// The paragraph under the run line: what an error is, how to read RMSE/CRB at this run's
 /// bounds and SNRs (measured from `rows`), and (for the paper's scenes) the paper.
-pub fn intro(paper: bool, rows: &[ResultRow]) -> String {
+pub(crate) fn intro(paper: bool, rows: &[ResultRow]) -> String {
     let mut s = String::from(
         "Errors are |estimated speed − truth speed|, truth being the frame-mean 3-D velocity of the radar's array \
          reference point (\"What is estimated\" below), over the frames \
@@ -81,7 +81,7 @@ fn bound_reading(rows: &[ResultRow]) -> String {
 }
 
 /// One line per method run: what it is. `imu` says how it is initialised.
-pub fn methods_section(methods: &[String]) -> String {
+pub(crate) fn methods_section(methods: &[String]) -> String {
     let mut out = String::from("## Methods\n\n");
     for m in methods {
         let what = match m.as_str() {
@@ -120,7 +120,7 @@ pub fn methods_section(methods: &[String]) -> String {
 }
 
 /// The figures section, listing the files that were written (names relative to the folder).
-pub fn figures_section(bars: &[&str], scenes: usize) -> String {
+pub(crate) fn figures_section(bars: &[&str], scenes: usize) -> String {
     let mut out = String::from("## Figures\n\n");
     out.push_str("- `error_boxplot.svg|png`: |error| per method over the frames it estimated (box: quartiles, line: median, whiskers: 5th–95th percentile).\n");
     for b in bars {

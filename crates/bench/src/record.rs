@@ -16,7 +16,7 @@ use num_complex::Complex64;
 use std::path::Path;
 
 /// Azimuth cells of the range–azimuth heatmap (sin θ uniformly in [−1, 1]).
-pub const AZIMUTH_CELLS: usize = 64;
+pub(crate) const AZIMUTH_CELLS: usize = 64;
 
 fn quat_xyzw(q: &UnitQuaternion<f64>) -> [f64; 4] {
     [q.i, q.j, q.k, q.w]
@@ -32,7 +32,7 @@ fn pose(iso: &Isometry3<f64>) -> Pose {
 
 /// The static world of a scene as boxes: boxes as they are, specular planes as 1 cm slabs;
 /// planes facing up (|n_z| > 0.9) are floors, the others walls.
-pub fn world_static(world: &SimWorld) -> WorldStatic {
+pub(crate) fn world_static(world: &SimWorld) -> WorldStatic {
     let mut out = WorldStatic::default();
     for s in world.static_geometry() {
         match s {
@@ -102,7 +102,7 @@ pub fn world_static(world: &SimWorld) -> WorldStatic {
 }
 
 /// Range–Doppler map in dB, rows = range bins, columns = Doppler bins centred (fftshift).
-pub fn range_doppler_db(p: &FrontEndProduct) -> Heatmap {
+pub(crate) fn range_doppler_db(p: &FrontEndProduct) -> Heatmap {
     let l = p.n_loops();
     let mut v = Vec::with_capacity(p.n_bins * l);
     for k in 0..p.n_bins {
@@ -120,7 +120,7 @@ pub fn range_doppler_db(p: &FrontEndProduct) -> Heatmap {
 
 /// Range–azimuth map in dB: per range bin, the azimuth ULA beamformed at that bin's strongest
 /// Doppler (TDM-compensated channel phasors), `sin θ` uniformly over [−1, 1).
-pub fn range_azimuth_db(p: &FrontEndProduct) -> Heatmap {
+pub(crate) fn range_azimuth_db(p: &FrontEndProduct) -> Heatmap {
     let l = p.n_loops();
     let mut z = vec![Complex64::new(0.0, 0.0); p.n_virtual()];
     let mut v = Vec::with_capacity(p.n_bins * AZIMUTH_CELLS);
@@ -168,7 +168,7 @@ fn pick_labels(results: &[(String, Result<Estimate, NoEstimate>)]) -> Option<&[E
 }
 
 /// What the radar saw in a frame, coloured by the estimators' labels.
-pub fn radar_view(
+pub(crate) fn radar_view(
     cfg: &RadarConfig,
     frame: u64,
     p: &FrontEndProduct,
@@ -231,7 +231,7 @@ fn capture_world() -> WorldFrame {
 /// points → scatterer, coloured by the leg's own bounces (a path going out direct and coming back
 /// off the floor shows as a green and a yellow leg; a pair of legs is a path when their bounces
 /// sum to at most the scene's order).
-pub fn rays_at(world: &SimWorld, t_s: f64) -> Vec<RayView> {
+pub(crate) fn rays_at(world: &SimWorld, t_s: f64) -> Vec<RayView> {
     let mut seen = std::collections::HashSet::new();
     let mut out = Vec::new();
     for p in world.propagation_paths(t_s) {
@@ -255,7 +255,7 @@ pub fn rays_at(world: &SimWorld, t_s: f64) -> Vec<RayView> {
 /// The true world of a frame: the platform body and the radar at its mount (distinct poses:
 /// the handheld's radar is at the stick tip, 0.95 m from the hand), the visible scatterers and
 /// the rays, all at the frame's truth instant (its middle loop).
-pub fn world_frame(world: &SimWorld, ft: &FrameTruth) -> WorldFrame {
+pub(crate) fn world_frame(world: &SimWorld, ft: &FrameTruth) -> WorldFrame {
     let visible: std::collections::BTreeSet<u32> = ft.visible_ids.iter().copied().collect();
     WorldFrame {
         platform: pose(&world.world_from_platform_at(ft.truth.t_s)),

@@ -29,7 +29,7 @@ pub struct Table {
 /// The speed bands of the paper (m/s), disjoint: sub-Doppler below one Doppler bin, then
 /// Low up to 0.25, Mid 0.25–0.61, High from 0.61 (the paper's High band ends at 1.05 m/s, the
 /// fastest speed scene; its truth wobbles a little above with the suspension).
-pub fn speed_band(speed_m_s: f64, doppler_bin_m_s: f64) -> &'static str {
+pub(crate) fn speed_band(speed_m_s: f64, doppler_bin_m_s: f64) -> &'static str {
     if speed_m_s < doppler_bin_m_s {
         "sub-Doppler"
     } else if speed_m_s < 0.25 {
@@ -50,13 +50,17 @@ fn fmt_ratio(v: Option<f64>) -> String {
 }
 
 /// The methods present in the rows, in a stable order (alphabetical).
-pub fn methods(rows: &[ResultRow]) -> Vec<String> {
+pub(crate) fn methods(rows: &[ResultRow]) -> Vec<String> {
     let set: BTreeSet<&str> = rows.iter().map(|r| r.method.as_str()).collect();
     set.into_iter().map(String::from).collect()
 }
 
 /// Statistics of every method in every group of a table: `[group][method]`.
-pub fn table_stats(rows: &[ResultRow], table: &Table, methods: &[String]) -> Vec<Vec<ErrorStats>> {
+pub(crate) fn table_stats(
+    rows: &[ResultRow],
+    table: &Table,
+    methods: &[String],
+) -> Vec<Vec<ErrorStats>> {
     table
         .groups
         .iter()
@@ -73,7 +77,7 @@ pub fn table_stats(rows: &[ResultRow], table: &Table, methods: &[String]) -> Vec
 /// method wins only when it covers ≥ 80 % of the frames and its lead over every other covering
 /// method is beyond the 95 % interval of the paired MAE difference; else a tie or no method
 /// covers the group — and where our RadarTrack stands against the paper's figure.
-pub fn finding(
+pub(crate) fn finding(
     rows: &[ResultRow],
     table: &Table,
     methods: &[String],
@@ -148,7 +152,7 @@ pub fn finding(
 }
 
 /// Render one table as Markdown.
-pub fn render_table(rows: &[ResultRow], table: &Table, methods: &[String]) -> String {
+pub(crate) fn render_table(rows: &[ResultRow], table: &Table, methods: &[String]) -> String {
     let st = table_stats(rows, table, methods);
     let mut out = String::new();
     let _ = writeln!(out, "## {}\n\n{}\n", table.title, table.note);
@@ -195,7 +199,7 @@ pub fn render_table(rows: &[ResultRow], table: &Table, methods: &[String]) -> St
 /// The "Uncertainty calibration" section: per group of `tables` and method, the 2σ coverage
 /// and median |error|/σ of the methods' own σ, their mean error and whether it is a bias; then
 /// one line counting the "ok" estimates above `v_max_m_s` or off by more than 10σ.
-pub fn render_calibration(
+pub(crate) fn render_calibration(
     rows: &[ResultRow],
     tables: &[Table],
     methods: &[String],

@@ -129,17 +129,49 @@ pub struct SceneTag<'a> {
     pub platform: &'a str,
 }
 
+/// What a row is scored against: the frame-mean velocity in the radar frame (the estimand,
+/// docs/FORMATS.md), its 3-D speed and its heading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowTruth {
+    /// `|v̄|` (m/s).
+    pub speed_m_s: f64,
+    /// `v̄` in the radar frame (m/s).
+    pub v_m_s: [f64; 3],
+    /// `α = atan2(v̄_x, v̄_y)`, from boresight (+y) toward +x (rad; docs/PHYSICS.md §1).
+    pub heading_rad: f64,
+}
+
+impl RowTruth {
+    /// From a radar-frame velocity `v` (m/s): speed `|v|`, heading `atan2(v_x, v_y)`.
+    pub fn from_velocity(v_m_s: [f64; 3]) -> RowTruth {
+        let [x, y, z] = v_m_s;
+        RowTruth {
+            speed_m_s: (x * x + y * y + z * z).sqrt(),
+            v_m_s,
+            heading_rad: x.atan2(y),
+        }
+    }
+}
+
+impl From<&egoradar_scene::FrameVelocity> for RowTruth {
+    fn from(t: &egoradar_scene::FrameVelocity) -> RowTruth {
+        let v = t.velocity_radar_m_s;
+        RowTruth {
+            speed_m_s: t.speed_m_s(),
+            v_m_s: [v.x, v.y, v.z],
+            heading_rad: t.heading_rad(),
+        }
+    }
+}
+
 impl ResultRow {
-    /// A row of `method` on `frame` with the truth filled in and no estimate yet (status
-    /// empty): `truth_v_m_s` is the radar-frame truth velocity, `heading_rad` its α.
-    #[allow(clippy::too_many_arguments)]
-    pub fn without_estimate(
+    /// A row of `method` on `frame` (time `t_s`, median detection SNR `snr_db`) scored against
+    /// `truth`, no estimate yet (status pending).
+    pub fn pending(
         tag: SceneTag<'_>,
         frame: u64,
         t_s: f64,
-        truth_speed_m_s: f64,
-        truth_v_m_s: [f64; 3],
-        truth_heading_rad: f64,
+        truth: RowTruth,
         method: &str,
         snr_db: Option<f64>,
     ) -> ResultRow {
@@ -150,11 +182,11 @@ impl ResultRow {
             platform: tag.platform.to_string(),
             frame,
             t_s,
-            truth_speed_m_s,
-            truth_vx_m_s: truth_v_m_s[0],
-            truth_vy_m_s: truth_v_m_s[1],
-            truth_vz_m_s: truth_v_m_s[2],
-            truth_heading_rad,
+            truth_speed_m_s: truth.speed_m_s,
+            truth_vx_m_s: truth.v_m_s[0],
+            truth_vy_m_s: truth.v_m_s[1],
+            truth_vz_m_s: truth.v_m_s[2],
+            truth_heading_rad: truth.heading_rad,
             method: method.to_string(),
             speed_m_s: None,
             vx_m_s: None,
@@ -180,17 +212,7 @@ impl ResultRow {
         method: &str,
         snr_db: Option<f64>,
     ) -> ResultRow {
-        let v = truth.velocity_radar_m_s;
-        ResultRow::without_estimate(
-            tag,
-            truth.frame,
-            t_s,
-            truth.speed_m_s(),
-            [v.x, v.y, v.z],
-            truth.heading_rad(),
-            method,
-            snr_db,
-        )
+        ResultRow::pending(tag, truth.frame, t_s, RowTruth::from(truth), method, snr_db)
     }
 
     /// The row with a built-in method's estimate: speed, σ, velocity (v_z only when
@@ -270,7 +292,7 @@ impl ResultRow {
 }
 
 /// Sort rows into their canonical order (scene, frame, method).
-pub fn sort_rows(rows: &mut [ResultRow]) {
+pub(crate) fn sort_rows(rows: &mut [ResultRow]) {
     rows.sort_by(|a, b| a.key().cmp(&b.key()));
 }
 
@@ -308,7 +330,11 @@ pub enum ResultsError {
 
 /// Write rows as CSV (header first; empty fields for absent values; floats in shortest
 /// round-trip form, so equal rows give equal bytes).
-pub fn write_csv<W: Write>(w: W, rows: &[ResultRow], path: &str) -> Result<(), ResultsError> {
+pub(crate) fn write_csv<W: Write>(
+    w: W,
+    rows: &[ResultRow],
+    path: &str,
+) -> Result<(), ResultsError> {
     let mut wr = csv::Writer::from_writer(w);
     for r in rows {
         wr.serialize(r).map_err(|source| ResultsError::Csv {
@@ -336,7 +362,11 @@ pub fn read_csv<R: Read>(r: R, path: &str) -> Result<Vec<ResultRow>, ResultsErro
 }
 
 /// Write rows as a JSON array.
-pub fn write_json<W: Write>(w: W, rows: &[ResultRow], path: &str) -> Result<(), ResultsError> {
+pub(crate) fn write_json<W: Write>(
+    w: W,
+    rows: &[ResultRow],
+    path: &str,
+) -> Result<(), ResultsError> {
     serde_json::to_writer_pretty(w, rows).map_err(|source| ResultsError::Json {
         path: path.into(),
         source,

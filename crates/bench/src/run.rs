@@ -7,7 +7,7 @@
 use crate::results::SceneTag;
 use crate::results::{ResultRow, sort_rows};
 use crate::suite::SuiteEntry;
-use egoradar_estimator::crb::frame_crb;
+use egoradar_estimator::frame_crb;
 use egoradar_estimator::{
     FramePipeline, FrontEndConfig, NoEstimate, UnknownMethod, make_estimator,
 };
@@ -62,13 +62,13 @@ impl std::fmt::Debug for InProcess {
 }
 
 /// The status of a frame on which an in-process method gave no estimate.
-pub const IN_PROCESS_NO_ESTIMATE: &str = "in-process: no estimate for this frame";
+pub(crate) const IN_PROCESS_NO_ESTIMATE: &str = "in-process: no estimate for this frame";
 
 /// A short name of a CFAR detector for reports: `CA-CFAR` or `OS-CFAR (rank 0.75)`.
-pub fn detector_name(kind: &egoradar_estimator::frontend::CfarKind) -> String {
+pub fn detector_name(kind: &egoradar_estimator::CfarKind) -> String {
     match kind {
-        egoradar_estimator::frontend::CfarKind::CellAveraging => "CA-CFAR".into(),
-        egoradar_estimator::frontend::CfarKind::OrderedStatistic { rank_fraction } => {
+        egoradar_estimator::CfarKind::CellAveraging => "CA-CFAR".into(),
+        egoradar_estimator::CfarKind::OrderedStatistic { rank_fraction } => {
             format!("OS-CFAR (rank {rank_fraction})")
         }
     }
@@ -102,7 +102,15 @@ impl SceneFailure {
     /// fails the run's validation (a path past v_max, no frame) — rather than a failure of a
     /// run: the CLI's exit code 2 against 1.
     pub fn is_bad_input(&self) -> bool {
-        matches!(self.cause, FailureCause::Load(_) | FailureCause::Check(_))
+        self.cause.is_bad_input()
+    }
+}
+
+impl FailureCause {
+    /// True for the user's input (the scene file, its cfg, a world that fails validation):
+    /// see [`SceneFailure::is_bad_input`].
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, FailureCause::Load(_) | FailureCause::Check(_))
     }
 }
 
@@ -180,12 +188,16 @@ pub fn load(entry: &SuiteEntry) -> Result<Scene, SceneFailure> {
 }
 
 /// The platform kind of a scene as it appears in result rows (`ugv`, `uav`, `handheld`).
-pub fn platform_name(scene: &Scene) -> String {
+pub(crate) fn platform_name(scene: &Scene) -> String {
     format!("{:?}", scene.spec.platform.kind).to_lowercase()
 }
 
 /// The identity and grouping every row of a scene carries; `platform` from [`platform_name`].
-pub fn scene_tag<'a>(entry: &'a SuiteEntry, scene: &'a Scene, platform: &'a str) -> SceneTag<'a> {
+pub(crate) fn scene_tag<'a>(
+    entry: &'a SuiteEntry,
+    scene: &'a Scene,
+    platform: &'a str,
+) -> SceneTag<'a> {
     SceneTag {
         scene: &entry.name,
         category: &scene.spec.meta.category,
@@ -195,7 +207,7 @@ pub fn scene_tag<'a>(entry: &'a SuiteEntry, scene: &'a Scene, platform: &'a str)
 }
 
 /// Frames of a world, limited by `max_frames`.
-pub fn frame_count(world: &SimWorld, max_frames: Option<u64>) -> u64 {
+pub(crate) fn frame_count(world: &SimWorld, max_frames: Option<u64>) -> u64 {
     let n = world.num_frames();
     max_frames.map_or(n, |m| m.min(n))
 }
@@ -264,7 +276,7 @@ pub fn build_checked(
 }
 
 /// Run every method on every frame of a scene's world, already built with `seed`.
-pub fn run_world(
+pub(crate) fn run_world(
     entry: &SuiteEntry,
     scene: &Scene,
     world: &SimWorld,
@@ -408,18 +420,9 @@ pub fn run_world(
     })
 }
 
-/// Run every scene (in parallel on the current rayon pool); results in suite order.
-pub fn run_suite(
-    entries: &[SuiteEntry],
-    opts: &RunOptions,
-    on_event: &(dyn Fn(Progress) + Sync),
-) -> Vec<Result<SceneRun, SceneFailure>> {
-    run_each(entries, on_event, &|e| run_scene(e, opts, on_event))
-}
-
 /// Run `scene` on every entry in parallel on the current rayon pool, reporting each one's end;
 /// results in suite order.
-pub fn run_each(
+pub(crate) fn run_each(
     entries: &[SuiteEntry],
     on_event: &(dyn Fn(Progress) + Sync),
     scene: &(dyn Fn(&SuiteEntry) -> Result<SceneRun, SceneFailure> + Sync),

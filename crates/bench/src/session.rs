@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 /// A scene's identity in limits files: (scene, category, label, platform).
-pub type SceneIdent = (String, String, String, String);
+pub(crate) type SceneIdent = (String, String, String, String);
 
 /// What the check of a suite learnt of its scenes.
 #[derive(Debug, Clone)]
@@ -139,7 +139,7 @@ impl SuiteCheck {
 /// Finished scenes gathered: rows in suite order, the scenes run, the failures
 /// `(scene, one-line reason)` in suite order, and every method's per-frame latency.
 #[derive(Debug, Default)]
-pub struct Collected {
+pub(crate) struct Collected {
     /// Every row of the scenes that ran.
     pub rows: Vec<ResultRow>,
     /// Names of the scenes that ran.
@@ -151,7 +151,10 @@ pub struct Collected {
 }
 
 /// Gather the results of `run_suite*` (one per entry, in order).
-pub fn collect(entries: &[SuiteEntry], results: Vec<Result<SceneRun, SceneFailure>>) -> Collected {
+pub(crate) fn collect(
+    entries: &[SuiteEntry],
+    results: Vec<Result<SceneRun, SceneFailure>>,
+) -> Collected {
     let mut c = Collected::default();
     for (e, res) in entries.iter().zip(results) {
         match res {

@@ -35,7 +35,7 @@ use crate::sweep::{SnrBase, SweepParam, apply};
 use serde::Serialize;
 
 /// Confidence of a probe's decision interval.
-pub const CONFIDENCE: f64 = 0.95;
+pub(crate) const CONFIDENCE: f64 = 0.95;
 /// For an error metric, a probe estimating fewer than this fraction of its frames is broken.
 pub const MIN_COVERAGE: f64 = 0.5;
 
@@ -221,7 +221,7 @@ pub struct ProbeStats {
 }
 
 /// Classify the rows of one method at one probe (rule in the module doc).
-pub fn decide(rows: &[&ResultRow], until: &Until, seed: u64) -> ProbeStats {
+pub(crate) fn decide(rows: &[&ResultRow], until: &Until, seed: u64) -> ProbeStats {
     let st = stats(rows.iter().copied());
     let errs: Vec<f64> = rows.iter().filter_map(|r| r.abs_error_m_s()).collect();
     let thr = until.threshold;
@@ -656,7 +656,7 @@ pub fn summary(param: SweepParam, method: &str, until: &Until, out: &StressOutco
 }
 
 /// Metric name for files (`mae`, …).
-pub fn metric_name(u: &Until) -> &'static str {
+pub(crate) fn metric_name(u: &Until) -> &'static str {
     u.metric.name()
 }
 

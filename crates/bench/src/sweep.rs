@@ -179,7 +179,7 @@ pub fn snr_base(
 }
 
 /// The template text with `param = value` applied.
-pub fn apply(
+pub(crate) fn apply(
     template: &str,
     path: &str,
     param: SweepParam,
@@ -290,7 +290,7 @@ pub fn run_sweep(
 }
 
 /// `sweep_<param>.csv`: one row per value × method with MAE, RMSE, mean CRB and coverage.
-pub fn summary_csv(points: &[SweepPoint], param: SweepParam, methods: &[String]) -> String {
+pub(crate) fn summary_csv(points: &[SweepPoint], param: SweepParam, methods: &[String]) -> String {
     let mut out = format!(
         "{},method,frames,estimated,mae_m_s,rmse_m_s,crb_rms_m_s,status\n",
         param.name()

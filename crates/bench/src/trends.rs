@@ -73,7 +73,7 @@ fn cov(s: &ErrorStats) -> String {
 }
 
 /// Render the section (Markdown, ending with a blank line).
-pub fn render_trends(rows: &[ResultRow], meta: &RunMeta) -> String {
+pub(crate) fn render_trends(rows: &[ResultRow], meta: &RunMeta) -> String {
     let tables = standard_tables(rows, meta);
     let mut out = String::from("## Expected trends and targets\n\n");
     out.push_str(
@@ -312,13 +312,11 @@ mod tests {
                     label,
                     platform,
                 };
-                let mut r = ResultRow::without_estimate(
+                let mut r = ResultRow::pending(
                     tag,
                     f as u64,
                     0.1 * f as f64,
-                    truth,
-                    [0.0, truth, 0.0],
-                    0.0,
+                    crate::results::RowTruth::from_velocity([0.0, truth, 0.0]),
                     method,
                     None,
                 );

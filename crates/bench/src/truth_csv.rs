@@ -70,13 +70,13 @@ fn write_values<W: Write>(w: &mut W, values: &[f64]) -> std::io::Result<()> {
 }
 
 /// Write one `truth.csv` row.
-pub fn write_frame_row<W: Write>(w: &mut W, ft: &FrameTruth) -> std::io::Result<()> {
+pub(crate) fn write_frame_row<W: Write>(w: &mut W, ft: &FrameTruth) -> std::io::Result<()> {
     write_values(w, &frame_row_values(ft))
 }
 
 /// `world_from_radar` as a unit quaternion with `w ≥ 0` (the hemisphere is a convention:
 /// `q` and `−q` are the same rotation).
-pub fn canonical_quaternion(q: &UnitQuaternion<f64>) -> [f64; 4] {
+pub(crate) fn canonical_quaternion(q: &UnitQuaternion<f64>) -> [f64; 4] {
     let c = q.coords; // (i, j, k, w)
     let s = if c.w < 0.0 { -1.0 } else { 1.0 };
     [s * c.w, s * c.x, s * c.y, s * c.z]
@@ -113,7 +113,7 @@ pub fn chirp_row_values(frame: u64, l: usize, c: usize, t: &Truth) -> [f64; 19] 
 }
 
 /// Write one `truth_chirps.csv` row.
-pub fn write_chirp_row<W: Write>(
+pub(crate) fn write_chirp_row<W: Write>(
     w: &mut W,
     frame: u64,
     l: usize,

@@ -2,8 +2,7 @@
 //! of the frame's `truth_chirps.csv` rows, and the chirp quaternions carry the radar-frame
 //! velocities onto the world-frame mean (paper UAV and handheld scenes, two frames each).
 
-use egoradar_bench::capture::write_capture;
-use egoradar_bench::truth_csv::{TRUTH_CHIRPS_CSV_HEADER, read_truth_csv};
+use egoradar_bench::{TRUTH_CHIRPS_CSV_HEADER, read_truth_csv, write_capture};
 use egoradar_scene::Scene;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
@@ -71,7 +70,7 @@ fn truth_csv_is_the_mean_of_truth_chirps_csv() {
 fn a_malformed_truth_csv_names_line_and_column() {
     let text = format!(
         "{}\n0,0.1,0,0.2,546,0.5,0,0.5,0,0,0,0.5,0,0,0,0,0.5,0,0.5,0,nan\n",
-        egoradar_bench::truth_csv::TRUTH_CSV_HEADER
+        egoradar_bench::TRUTH_CSV_HEADER
     );
     let e = read_truth_csv(text.as_bytes(), "t.csv")
         .unwrap_err()

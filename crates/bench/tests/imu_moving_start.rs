@@ -2,8 +2,7 @@
 //! first fixes, it must track the speed — where an alignment that assumed rest read ≈ 0 against
 //! 4.2 m/s. Frames in the alignment window have no estimate, and say why.
 
-use egoradar_bench::run::{RunOptions, run_scene};
-use egoradar_bench::suite::embedded_suite;
+use egoradar_bench::{RunOptions, embedded_suite, run_scene};
 
 /// (frames, estimated, MAE m/s, largest |error| m/s) of `imu` on embedded scene `name`.
 fn imu_on(name: &str) -> (usize, usize, f64, f64) {

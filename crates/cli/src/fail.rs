@@ -1,30 +1,87 @@
 //! Error classification for exit codes (bad input 2, other failures 1) and the one-line form
 //! of every error: causes joined, control characters escaped, quoted pieces of the user's
 //! input cut to 80 characters.
+//!
+//! [`exit_code`] is the one place that maps failures to exit codes. Library errors keep their
+//! types up to here (commands return them with `?`, so the cause chain survives), and the
+//! map reads their variants: a scene, cfg, method list, limits file, suite, sweep or stress
+//! specification, external-method option or truth file that is wrong is the user's input (2);
+//! a scene that fails to *run* for another reason, a recording, a results file or a capture
+//! that cannot be written is a failure (1). Where a type cannot tell — an I/O error on a file
+//! the user named as input, an argument the CLI checks itself — the command marks it with
+//! [`bad_input`], which keeps the cause.
+
+use std::error::Error;
 
 /// Marks an error as caused by the user's input (file content or arguments): exit code 2.
+/// Displays as its cause, and keeps it as its source (so the typed cause stays in the chain).
 #[derive(Debug)]
-pub struct BadInput(pub String);
+pub struct BadInput(Box<dyn Error + Send + Sync + 'static>);
 
 impl std::fmt::Display for BadInput {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        self.0.fmt(f)
     }
 }
 
-impl std::error::Error for BadInput {}
-
-/// Wrap any displayable error as bad input (exit code 2).
-pub fn bad_input(e: impl std::fmt::Display) -> anyhow::Error {
-    anyhow::Error::new(BadInput(e.to_string()))
+impl Error for BadInput {
+    fn source(&self) -> Option<&(dyn Error + 'static)> {
+        Some(&*self.0)
+    }
 }
 
-/// Exit code for an error: 2 when any cause is [`BadInput`], else 1.
+/// Mark an error (or a message) as bad input (exit code 2).
+pub fn bad_input(e: impl Into<Box<dyn Error + Send + Sync + 'static>>) -> anyhow::Error {
+    anyhow::Error::new(BadInput(e.into()))
+}
+
+/// Who is to blame for a failure, when an error's type and variant say so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Blame {
+    /// The user's input: exit code 2.
+    Input,
+    /// A run that could not finish (I/O on outputs, synthesis, recording): exit code 1.
+    Run,
+}
+
+/// The blame one error in a chain carries by its type and variant, if it carries one.
+fn blame(e: &(dyn Error + 'static)) -> Option<Blame> {
+    use egoradar_bench::{CaptureError, FailureCause, SceneFailure, StressError};
+    let input = |yes: bool| Some(if yes { Blame::Input } else { Blame::Run });
+    if e.is::<BadInput>()
+        || e.is::<egoradar_scene::SceneError>()
+        || e.is::<egoradar_radar::CfgError>()
+        || e.is::<egoradar_estimator::MethodListError>()
+        || e.is::<egoradar_bench::LimitsError>()
+        || e.is::<egoradar_bench::SuiteError>()
+        || e.is::<egoradar_bench::SweepError>()
+        || e.is::<egoradar_bench::ExternalSpecError>()
+        || e.is::<egoradar_bench::TruthCsvError>()
+        || e.is::<egoradar_bench::CompareError>()
+    {
+        return Some(Blame::Input);
+    }
+    if let Some(f) = e.downcast_ref::<SceneFailure>() {
+        return input(f.is_bad_input());
+    }
+    if let Some(c) = e.downcast_ref::<FailureCause>() {
+        return input(c.is_bad_input());
+    }
+    if let Some(s) = e.downcast_ref::<StressError>() {
+        return input(matches!(s, StressError::Spec { .. }));
+    }
+    if let Some(c) = e.downcast_ref::<CaptureError>() {
+        return input(matches!(c, CaptureError::Unsupported(_)));
+    }
+    None
+}
+
+/// Exit code for an error: the blame of the outermost error in its chain that carries one
+/// (2 for the user's input, 1 for a run), 1 when none does.
 pub fn exit_code(e: &anyhow::Error) -> i32 {
-    if e.chain().any(|c| c.is::<BadInput>()) {
-        2
-    } else {
-        1
+    match e.chain().find_map(blame) {
+        Some(Blame::Input) => 2,
+        Some(Blame::Run) | None => 1,
     }
 }
 

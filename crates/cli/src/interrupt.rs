@@ -3,7 +3,7 @@
 //! the exit code can be 128 + the signal number — 130 for SIGINT, 143 for SIGTERM, 129 for
 //! SIGHUP — and because the handling then runs outside the signal handler, where killing
 //! process groups and removing directories is allowed). That thread calls
-//! `egoradar_bench::cleanup::interrupt` — which kills every external's process group and its
+//! `egoradar_bench::interrupt_externals` — which kills every external's process group and its
 //! strays, removes every staged `.partial` file, staging directory, temporary capture directory,
 //! unfinished recording and output directory this run created empty — and exits.
 
@@ -27,7 +27,7 @@ pub fn install() -> anyhow::Result<()> {
         .name("egoradar-signals".into())
         .spawn(move || {
             if let Some(sig) = signals.forever().next() {
-                let undone = egoradar_bench::cleanup::interrupt();
+                let undone = egoradar_bench::interrupt_externals();
                 let _ = writeln!(
                     std::io::stderr(),
                     "egoradar: interrupted by {}: stopped, {undone} partial outputs and external processes cleaned up",

@@ -46,7 +46,7 @@ struct LimitArgs {
     max_physics_steps: u64,
     /// Largest frame a radar cfg may ask for (bytes of adc_data.bin per frame).
     #[arg(long, global = true, value_name = "BYTES",
-          default_value_t = egoradar_radar::cfg::limits::DEFAULT_MAX_FRAME_BYTES)]
+          default_value_t = egoradar_radar::limits::DEFAULT_MAX_FRAME_BYTES)]
     max_frame_bytes: u64,
 }
 
@@ -58,7 +58,7 @@ impl LimitArgs {
             max_frames: self.max_scene_frames,
             max_physics_steps: self.max_physics_steps,
         });
-        egoradar_radar::cfg::limits::set_max_frame_bytes(self.max_frame_bytes);
+        egoradar_radar::limits::set_max_frame_bytes(self.max_frame_bytes);
     }
 }
 

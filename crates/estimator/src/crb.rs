@@ -110,7 +110,7 @@ impl PointSigma {
 
 /// The noise-floor bound of one front-end point: radial velocity with every virtual channel
 /// coherent, direction cosines from the array rows, at the point's measured angle.
-pub fn point_bound(front: &FrontEndProduct, p: &Point) -> PointSigma {
+pub(crate) fn point_bound(front: &FrontEndProduct, p: &Point) -> PointSigma {
     let rho = 10f64.powf(p.chirp_snr_db / 10.0);
     let (sux, suz) = direction_cosine_crb(rho, front.n_loops(), &front.layout);
     PointSigma {
@@ -194,7 +194,7 @@ impl VelocityModel {
 
 /// Fisher information `J = Σ h_i h_iᵀ/s_i²` of the model's unknowns at velocity `v`
 /// (`docs/CRB.md` eq. 4); points with a non-finite or zero effective variance are skipped.
-pub fn fisher_information(
+pub(crate) fn fisher_information(
     points: &[PointSigma],
     v: [f64; 3],
     model: VelocityModel,

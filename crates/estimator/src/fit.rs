@@ -94,7 +94,7 @@ impl VelocityFit {
 
 /// Upper `1 − p` quantile of χ²(ν) by Wilson–Hilferty: `ν·(1 − 2/(9ν) + z·√(2/(9ν)))³`, z the
 /// standard normal quantile (10.8 → 11.2 for ν = 1, p = 1e-3; within 2 % for ν ≥ 3).
-pub fn chi2_quantile(dof: usize, p: f64) -> f64 {
+pub(crate) fn chi2_quantile(dof: usize, p: f64) -> f64 {
     let nu = dof.max(1) as f64;
     let z = normal_upper_quantile(p);
     let c = 2.0 / (9.0 * nu);
@@ -102,7 +102,7 @@ pub fn chi2_quantile(dof: usize, p: f64) -> f64 {
 }
 
 /// z with `P(Z > z) = p`, Abramowitz & Stegun 26.2.23 (|error| < 4.5e-4), p in (0, ½].
-pub fn normal_upper_quantile(p: f64) -> f64 {
+pub(crate) fn normal_upper_quantile(p: f64) -> f64 {
     let p = p.clamp(1e-300, 0.5);
     let t = (-2.0 * p.ln()).sqrt();
     t - (2.515517 + 0.802853 * t + 0.010328 * t * t)
@@ -111,7 +111,7 @@ pub fn normal_upper_quantile(p: f64) -> f64 {
 
 /// The unknowns the points can determine: the prior's speed; 3-D when at least four points
 /// (dof ≥ 1) spread in elevation by `min_elevation_spread_rad`; else planar.
-pub fn choose_model(
+pub(crate) fn choose_model(
     points: &[PointSigma],
     prior_heading_rad: Option<f64>,
     min_elevation_spread_rad: f64,
@@ -274,7 +274,7 @@ pub fn fit_velocity(
 }
 
 /// Refuse a speed past the unambiguous velocity `v_max_m_s` (m/s).
-pub fn check_aliasing(speed_m_s: f64, v_max_m_s: f64) -> Result<(), NoEstimate> {
+pub(crate) fn check_aliasing(speed_m_s: f64, v_max_m_s: f64) -> Result<(), NoEstimate> {
     if speed_m_s.is_finite() && speed_m_s <= v_max_m_s {
         Ok(())
     } else {

@@ -8,7 +8,7 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 
 /// `X(f) = Σ_n y_n·e^{−j2πfn}` (f in cycles/sample), by a phasor recurrence.
-pub fn dtft(y: &[Complex64], f: f64) -> Complex64 {
+pub(crate) fn dtft(y: &[Complex64], f: f64) -> Complex64 {
     let step = Complex64::from_polar(1.0, -2.0 * PI * f);
     let mut e = Complex64::new(1.0, 0.0);
     let mut acc = Complex64::default();
@@ -32,7 +32,7 @@ fn quinn_tau(x: f64) -> f64 {
 /// Quinn's second estimator (B. G. Quinn, IEEE Trans. Signal Processing 45(3), 1997; docs/PHYSICS.md §6) from rectangular-window DFT bins
 /// `X−1, X0, X+1` around the peak: `α± = Re(X±1/X0)`, `δ+ = −α+/(1 − α+)`,
 /// `δ− = α−/(1 − α−)`, `δ = (δ+ + δ−)/2 + τ(δ+²) − τ(δ−²)`. Returns δ in bins, clamped to ±½.
-pub fn quinn2(xm1: Complex64, x0: Complex64, xp1: Complex64) -> f64 {
+pub(crate) fn quinn2(xm1: Complex64, x0: Complex64, xp1: Complex64) -> f64 {
     if !(x0.norm_sqr() > 0.0) {
         return 0.0;
     }
@@ -51,7 +51,7 @@ pub fn quinn2(xm1: Complex64, x0: Complex64, xp1: Complex64) -> f64 {
 /// Aboutanios–Mulgrew (2005) interpolation about integer bin `k` of an `N`-point series:
 /// `δ ← δ + ½·Re[(X(k+δ+½) + X(k+δ−½))/(X(k+δ+½) − X(k+δ−½))]`, `iterations` times.
 /// Returns the frequency `(k + δ)/N` in cycles/sample.
-pub fn aboutanios_mulgrew(y: &[Complex64], k: f64, iterations: usize) -> f64 {
+pub(crate) fn aboutanios_mulgrew(y: &[Complex64], k: f64, iterations: usize) -> f64 {
     let n = y.len() as f64;
     if n < 2.0 {
         return k / n.max(1.0);
@@ -84,7 +84,7 @@ pub struct TimedSample {
 
 /// Result of [`ml_chirp_fit`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ChirpFit {
+pub(crate) struct ChirpFit {
     /// Frequency at t = 0 (Hz).
     pub freq_hz: f64,
     /// Frequency drift (Hz/s): the instantaneous frequency is `freq_hz + drift·t`.
@@ -119,7 +119,12 @@ fn chirp_sums(s: &[TimedSample], f: f64, b: f64) -> [Complex64; 6] {
 /// `P(f, b) = |Σ y_n e^{−jψ(t_n)}|²` by Newton steps from `(f0_hz, 0)`, with
 /// `∂P = 2Re(S'S*)`, `∂²P = 2Re(S''S*) + 2Re(S'_a S'_b*)`. With `fit_drift = false`, b = 0
 /// (the plain periodogram maximum). Steps are limited to `max_step_hz` in f.
-pub fn ml_chirp_fit(s: &[TimedSample], f0_hz: f64, max_step_hz: f64, fit_drift: bool) -> ChirpFit {
+pub(crate) fn ml_chirp_fit(
+    s: &[TimedSample],
+    f0_hz: f64,
+    max_step_hz: f64,
+    fit_drift: bool,
+) -> ChirpFit {
     let (mut f, mut b) = (f0_hz, 0.0);
     let span = s.iter().map(|p| p.t_s.abs()).fold(0.0, f64::max).max(1e-12);
     for _ in 0..20 {

@@ -7,12 +7,14 @@
 //! Every velocity formula uses λ_eff = c/f_eff at the centre of the sampled sweep
 //! (`RadarConfig::effective_wavelength_m`), never the start-frequency wavelength.
 
-pub mod crb;
+#![warn(unreachable_pub, unnameable_types)]
+
+mod crb;
 mod estimate;
-pub mod fit;
+mod fit;
 mod freq;
-pub mod frontend;
-pub mod methods;
+mod frontend;
+mod methods;
 mod pipeline;
 mod quartic;
 mod registry;
@@ -20,11 +22,21 @@ mod segment;
 mod stats;
 mod tangential;
 
+pub use crb::{
+    FrameCrb, PointSigma, VelocityModel, direction_cosine_crb, frame_crb, radial_velocity_crb_m_s,
+    speed_crb_m_s,
+};
 pub use estimate::{
     BinPhase, Diagnostics, Estimate, FrameInput, Histogram, NoEstimate, PointLabel, SpeedEstimator,
     Velocity, frame_mid_time_s,
 };
-pub use frontend::{FrontEnd, FrontEndConfig, FrontEndProduct, Point};
+pub use fit::{FitOptions, VelocityFit, fit_velocity};
+pub use freq::TimedSample;
+pub use frontend::{
+    AngleEstimate, ArrayLayout, CfarKind, CfarParams, FrontEnd, FrontEndConfig, FrontEndProduct,
+    Point, Refined, RowChannel, Timing, Window,
+};
+pub use methods::imu::{ImuInit, ImuIntegration};
 pub use pipeline::{FrameOutcome, FramePipeline, MethodOutcome};
 pub use registry::{
     METHOD_NAMES, MethodListError, UnknownMethod, make_estimator, parse_method_list,

@@ -23,7 +23,7 @@ use nalgebra::Matrix4;
 use num_complex::Complex64;
 
 /// Coefficients `[a4, a3, a2, a1, a0]` of the normalised quartic q(x).
-pub fn normalized_coefficients(eps: f64, kappa: f64) -> [f64; 5] {
+pub(crate) fn normalized_coefficients(eps: f64, kappa: f64) -> [f64; 5] {
     [
         eps * eps,
         -2.0 * eps,
@@ -37,7 +37,7 @@ pub fn normalized_coefficients(eps: f64, kappa: f64) -> [f64; 5] {
 /// `c_theta = c·Θ` (m/s). Only the tests' comparison with the public code's root choice uses
 /// the raw form; the estimator solves the normalised one.
 #[cfg(test)]
-pub fn raw_coefficients(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> [f64; 5] {
+pub(crate) fn raw_coefficients(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> [f64; 5] {
     let c2 = c_theta_m_s * c_theta_m_s;
     [
         t_s * t_s,
@@ -72,7 +72,7 @@ fn newton(c: &[f64; 5], mut x: f64, iters: usize) -> Option<f64> {
 
 /// All roots of `a4·x⁴ + … + a0` (a4 ≠ 0) as eigenvalues of the companion matrix; for a
 /// degenerate leading coefficient the polynomial of lower degree is solved.
-pub fn roots(c: &[f64; 5]) -> Vec<Complex64> {
+pub(crate) fn roots(c: &[f64; 5]) -> Vec<Complex64> {
     let lead = c.iter().position(|&a| a != 0.0);
     let Some(i0) = lead else { return Vec::new() };
     let deg = 4 - i0;
@@ -98,7 +98,7 @@ pub fn roots(c: &[f64; 5]) -> Vec<Complex64> {
 }
 
 /// The physical root x of q(x) (nearest positive real root to 1), or `None`.
-pub fn physical_root(eps: f64, kappa: f64) -> Option<f64> {
+pub(crate) fn physical_root(eps: f64, kappa: f64) -> Option<f64> {
     let c = normalized_coefficients(eps, kappa);
     if !eps.is_finite() || !kappa.is_finite() {
         return None;
@@ -117,7 +117,7 @@ pub fn physical_root(eps: f64, kappa: f64) -> Option<f64> {
 /// Largest |ε| = |t·v0/K| for which a sample is used: beyond, the distance travelled is no
 /// longer small against K and "nearest to the t → 0 limit" stops identifying the physical root
 /// (a frame's half-length gives |ε| ≈ 0.02 at 3 m/s and K = 3 m).
-pub const MAX_EPS: f64 = 0.2;
+pub(crate) const MAX_EPS: f64 = 0.2;
 
 /// Signed speed v (m/s) along the heading of one phase-rate sample: `t` from the reference
 /// instant (s), K and r0 (m), `c_theta = λ_eff/(4π)·Θ` (m/s). The sign is kept: with the
@@ -126,7 +126,7 @@ pub const MAX_EPS: f64 = 0.2;
 /// near zero speed (+64 % at 1 mm/s). The quartic holds for either sign of v0 (v = v0·x is
 /// an identity), and its physical root is still the one nearest x = 1. `None` when K ≈ 0, r0
 /// is not positive or |ε| > [`MAX_EPS`]; `Some(0)` for Θ = 0.
-pub fn speed_from_sample(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> Option<f64> {
+pub(crate) fn speed_from_sample(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> Option<f64> {
     if !(r0_m > 0.0) || !(k_m.abs() >= 1e-9 * r0_m) {
         return None;
     }
@@ -148,7 +148,12 @@ pub fn speed_from_sample(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> Opt
 /// public code: all roots, smallest absolute value), for comparison only. For t·K > 0 it is the
 /// spurious root near `−v0·(1 − ε·sin²(θ−α))`, biased low by `≈ 2ε·sin²(θ − α)`.
 #[cfg(test)]
-pub fn least_magnitude_speed(t_s: f64, k_m: f64, r0_m: f64, c_theta_m_s: f64) -> Option<f64> {
+pub(crate) fn least_magnitude_speed(
+    t_s: f64,
+    k_m: f64,
+    r0_m: f64,
+    c_theta_m_s: f64,
+) -> Option<f64> {
     roots(&raw_coefficients(t_s, k_m, r0_m, c_theta_m_s))
         .into_iter()
         .filter(|z| z.im.abs() <= 1e-9 * z.re.abs().max(1e-12))

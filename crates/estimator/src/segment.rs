@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 /// Segmentation parameters (names as in the paper where it has them).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SegmentParams {
+pub(crate) struct SegmentParams {
     /// k of the `k·σ` gate (paper: 1).
     pub k: f64,
     /// Lower clamp of σ as a fraction of the Doppler bin width (default ¼ bin ≈ the argmax
@@ -55,7 +55,7 @@ impl Default for SegmentParams {
 
 /// The result of segmentation.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Segmentation {
+pub(crate) struct Segmentation {
     /// One label per point.
     pub labels: Vec<PointLabel>,
     /// Indices of the static points.
@@ -77,7 +77,7 @@ fn planar(p: &Point) -> (f64, f64) {
 }
 
 /// Heading from the pair formula over `idx`, as the mode of 2α (the formula fixes α modulo π).
-pub fn pair_heading(points: &[Point], idx: &[usize], params: &SegmentParams) -> Option<f64> {
+pub(crate) fn pair_heading(points: &[Point], idx: &[usize], params: &SegmentParams) -> Option<f64> {
     let mut betas = Vec::new();
     let mut weights = Vec::new();
     for (a, &i) in idx.iter().enumerate() {
@@ -101,7 +101,7 @@ pub fn pair_heading(points: &[Point], idx: &[usize], params: &SegmentParams) -> 
 }
 
 /// Segment `points` into static and dynamic, with a heading prior or the pair heading.
-pub fn segment(
+pub(crate) fn segment(
     points: &[Point],
     timing: &Timing,
     prior_heading_rad: Option<f64>,
@@ -240,7 +240,7 @@ pub fn segment(
 }
 
 /// Wrap an angle into (−π, π].
-pub fn wrap_pi(a: f64) -> f64 {
+pub(crate) fn wrap_pi(a: f64) -> f64 {
     let w = a.sin().atan2(a.cos());
     if w <= -std::f64::consts::PI {
         w + 2.0 * std::f64::consts::PI

@@ -4,13 +4,13 @@
 use crate::estimate::Histogram;
 
 /// Median of finite values (`None` if empty). Reorders a copy.
-pub fn median(x: &[f64]) -> Option<f64> {
+pub(crate) fn median(x: &[f64]) -> Option<f64> {
     percentile(x, 50.0)
 }
 
 /// The `q`-th percentile (0–100) of finite values, linear interpolation between order
 /// statistics (`None` if empty).
-pub fn percentile(x: &[f64], q: f64) -> Option<f64> {
+pub(crate) fn percentile(x: &[f64], q: f64) -> Option<f64> {
     let mut v: Vec<f64> = x.iter().copied().filter(|a| a.is_finite()).collect();
     if v.is_empty() {
         return None;
@@ -23,7 +23,7 @@ pub fn percentile(x: &[f64], q: f64) -> Option<f64> {
 }
 
 /// The `q`-th percentile of an ascending, finite, non-empty slice (linear interpolation).
-pub fn sorted_percentile(v: &[f64], q: f64) -> f64 {
+pub(crate) fn sorted_percentile(v: &[f64], q: f64) -> f64 {
     let pos = (q.clamp(0.0, 100.0) / 100.0) * (v.len() - 1) as f64;
     let i = pos.floor() as usize;
     let j = (i + 1).min(v.len() - 1);
@@ -31,13 +31,13 @@ pub fn sorted_percentile(v: &[f64], q: f64) -> f64 {
 }
 
 /// Median absolute deviation about `centre`, scaled by 1.4826 (σ of a Gaussian).
-pub fn mad_sigma(x: &[f64], centre: f64) -> Option<f64> {
+pub(crate) fn mad_sigma(x: &[f64], centre: f64) -> Option<f64> {
     let d: Vec<f64> = x.iter().map(|a| (a - centre).abs()).collect();
     median(&d).map(|m| 1.4826 * m)
 }
 
 /// Silverman's rule `h = 0.9·min(σ, IQR/1.34)·n^(−1/5)`, floored at `h_min`.
-pub fn silverman_bandwidth(x: &[f64], h_min: f64) -> f64 {
+pub(crate) fn silverman_bandwidth(x: &[f64], h_min: f64) -> f64 {
     let n = x.len().max(1) as f64;
     let mean = x.iter().sum::<f64>() / n;
     let sd = (x.iter().map(|a| (a - mean) * (a - mean)).sum::<f64>() / n).sqrt();
@@ -55,7 +55,7 @@ pub fn silverman_bandwidth(x: &[f64], h_min: f64) -> f64 {
 /// The mode of the Gaussian kernel density `Σ w_i·N(x; x_i, h²)`: the densest bin of a
 /// binned KDE (bin h/4 over the 1st–99th percentile range, at most 4096 bins), then
 /// mean-shift on the raw samples to convergence. Returns `None` for no finite sample.
-pub fn kde_mode(x: &[f64], w: Option<&[f64]>, h: f64) -> Option<f64> {
+pub(crate) fn kde_mode(x: &[f64], w: Option<&[f64]>, h: f64) -> Option<f64> {
     let pairs: Vec<(f64, f64)> = x
         .iter()
         .enumerate()
@@ -127,7 +127,7 @@ pub fn kde_mode(x: &[f64], w: Option<&[f64]>, h: f64) -> Option<f64> {
 }
 
 /// Histogram of `x` with `n` bins over `[lo, hi)` (values outside are dropped).
-pub fn histogram(x: &[f64], lo: f64, hi: f64, n: usize) -> Histogram {
+pub(crate) fn histogram(x: &[f64], lo: f64, hi: f64, n: usize) -> Histogram {
     let n = n.max(1);
     let width = ((hi - lo) / n as f64).max(f64::MIN_POSITIVE);
     let mut counts = vec![0.0; n];
@@ -145,7 +145,7 @@ pub fn histogram(x: &[f64], lo: f64, hi: f64, n: usize) -> Histogram {
 
 /// Circular mode of angles (rad) by a von-Mises-like kernel of width `h` (rad), evaluated at
 /// each sample then refined by circular mean-shift. Returns an angle in (−π, π].
-pub fn circular_mode(a: &[f64], w: &[f64], h: f64) -> Option<f64> {
+pub(crate) fn circular_mode(a: &[f64], w: &[f64], h: f64) -> Option<f64> {
     if a.is_empty() || !(h > 0.0) {
         return None;
     }

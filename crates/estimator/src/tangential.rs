@@ -23,7 +23,7 @@ use crate::segment::wrap_pi;
 
 /// The horizontal positions of one frame's points, kept for the next frame.
 #[derive(Debug, Clone, Default)]
-pub struct PreviousPoints {
+pub(crate) struct PreviousPoints {
     /// Frame time (s).
     pub t_s: f64,
     /// `(horizontal range m, azimuth rad)` of every point.
@@ -32,7 +32,7 @@ pub struct PreviousPoints {
 
 impl PreviousPoints {
     /// Keep `points` of the frame at `t_s`.
-    pub fn set(&mut self, t_s: f64, points: &[Point]) {
+    pub(crate) fn set(&mut self, t_s: f64, points: &[Point]) {
         self.t_s = t_s;
         self.points.clear();
         self.points.extend(
@@ -45,7 +45,7 @@ impl PreviousPoints {
 
 /// Azimuth residuals `e_i` (rad) of the points `idx` of this frame (time `t_s`) under the
 /// planar ego velocity `v_xy_m_s`, against `prev`; `None` where no previous point associates.
-pub fn azimuth_residuals(
+pub(crate) fn azimuth_residuals(
     now: &[Point],
     idx: &[usize],
     t_s: f64,
@@ -73,7 +73,7 @@ pub fn azimuth_residuals(
 
 /// Spread of residuals about their mean (the common rotation): `max_i |e_i − ē|` (rad), over
 /// the associated ones; `None` with fewer than two.
-pub fn residual_spread(res: &[Option<f64>]) -> Option<f64> {
+pub(crate) fn residual_spread(res: &[Option<f64>]) -> Option<f64> {
     let e: Vec<f64> = res.iter().flatten().copied().collect();
     if e.len() < 2 {
         return None;

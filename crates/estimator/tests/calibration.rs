@@ -23,8 +23,7 @@
 mod common;
 
 use common::paper_cfg;
-use egoradar_estimator::crb::frame_crb;
-use egoradar_estimator::{FrameInput, FrontEnd, FrontEndConfig, make_estimator};
+use egoradar_estimator::{FrameInput, FrontEnd, FrontEndConfig, frame_crb, make_estimator};
 use egoradar_radar::{AdcFrame, ArrayGeometry, Complex32, FrameShape, RadarConfig};
 use egoradar_signal::{PointTarget, PointTargets, SignalSettings, Synthesizer};
 use nalgebra::Vector3;

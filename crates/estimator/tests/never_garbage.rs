@@ -5,9 +5,9 @@
 mod common;
 
 use common::*;
-use egoradar_estimator::crb::{PointSigma, VelocityModel};
-use egoradar_estimator::fit::{FitOptions, fit_velocity};
-use egoradar_estimator::{FrameInput, METHOD_NAMES, make_estimator};
+use egoradar_estimator::{
+    FitOptions, FrameInput, METHOD_NAMES, PointSigma, VelocityModel, fit_velocity, make_estimator,
+};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 

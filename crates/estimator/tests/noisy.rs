@@ -11,11 +11,10 @@
 mod common;
 
 use common::*;
-use egoradar_estimator::crb::{
+use egoradar_estimator::{ArrayLayout, FrameInput, frame_mid_time_s, make_estimator};
+use egoradar_estimator::{
     PointSigma, VelocityModel, direction_cosine_crb, radial_velocity_crb_m_s, speed_crb_m_s,
 };
-use egoradar_estimator::frontend::ArrayLayout;
-use egoradar_estimator::{FrameInput, frame_mid_time_s, make_estimator};
 
 #[test]
 fn phase_lsq_rmse_within_twice_the_crb_at_20_db() {

@@ -3,15 +3,15 @@
 
 use crate::cfg::PyRadarConfig;
 use crate::errors::{failure, input};
-use egoradar_bench::external::{
+use egoradar_bench::StagedDir;
+use egoradar_bench::write_outputs;
+use egoradar_bench::{
     ExternalEstimate, ExternalOptions, ExternalSpecError, check_added_name,
     run_suite_with_externals,
 };
-use egoradar_bench::output::write_outputs;
-use egoradar_bench::run::{InProcess, InProcessMethod, RunOptions, detector_name};
-use egoradar_bench::session::{RunPlan, SuiteRun, check_suite};
-use egoradar_bench::staging::StagedDir;
-use egoradar_bench::suite::{SuiteEntry, embedded_suite, folder_suite};
+use egoradar_bench::{InProcess, InProcessMethod, RunOptions, detector_name};
+use egoradar_bench::{RunPlan, SuiteRun, check_suite};
+use egoradar_bench::{SuiteEntry, embedded_suite, folder_suite};
 use egoradar_estimator::METHOD_NAMES;
 use egoradar_radar::{AdcFrame, RadarConfig};
 use pyo3::prelude::*;
@@ -206,7 +206,7 @@ pub(crate) fn bench<'py>(
     };
     let no_externals = ExternalOptions {
         externals: Vec::new(),
-        timeout_s: egoradar_bench::external::DEFAULT_TIMEOUT_S,
+        timeout_s: egoradar_bench::EXTERNAL_DEFAULT_TIMEOUT_S,
     };
     let results = py.detach(|| {
         pool.install(|| run_suite_with_externals(&entries, &opts, &no_externals, &|_| {}))

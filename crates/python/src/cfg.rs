@@ -2,8 +2,7 @@
 //! read like a mapping of its derived figures (the figures of `egoradar config show`).
 
 use crate::errors::input;
-use egoradar_radar::device::{BOARDS, Board};
-use egoradar_radar::{FrameShape, RadarConfig};
+use egoradar_radar::{BOARDS, Board, FrameShape, RadarConfig};
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -14,7 +14,7 @@ use pyo3::types::{PyDict, PyList, PyString};
 
 /// The front end's detector by its CLI name (`--cfar ca|os`).
 pub(crate) fn front_end(cfar: &str) -> PyResult<FrontEndConfig> {
-    use egoradar_estimator::frontend::CfarKind;
+    use egoradar_estimator::CfarKind;
     let mut fe = FrontEndConfig::default();
     fe.cfar.kind = CfarKind::from_name(cfar)
         .ok_or_else(|| input(format!("cfar: unknown '{cfar}' (known: ca, os)")))?;
@@ -46,7 +46,7 @@ fn imu_of(imu: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<ImuSample>> {
             .extract::<Vec<f64>>()
             .map_err(|_| input(format!("imu: column '{name}' is not a sequence of numbers")))
     };
-    let names = egoradar_radar::imu::IMU_CSV_HEADER.split(',');
+    let names = egoradar_radar::IMU_CSV_HEADER.split(',');
     let cols: Vec<Vec<f64>> = names.clone().map(col).collect::<PyResult<_>>()?;
     let n = cols[0].len();
     let mut out = Vec::with_capacity(n);

@@ -4,10 +4,10 @@
 use crate::array::{columns, complex_array, cube_shape, frames_of};
 use crate::cfg::PyRadarConfig;
 use crate::errors::{failure, input};
-use egoradar_bench::capture::{CaptureError, MAX_SIDECAR_BYTES, Staged};
-use egoradar_bench::truth_csv::{TRUTH_CSV_HEADER, read_truth_csv};
-use egoradar_radar::imu::read_imu_csv;
-use egoradar_radar::{BinReader, BinWriter, Complex32, FrameShape, RadarConfig};
+use egoradar_bench::{
+    CaptureError, MAX_SIDECAR_BYTES, StagedCapture, TRUTH_CSV_HEADER, read_truth_csv,
+};
+use egoradar_radar::{BinReader, BinWriter, Complex32, FrameShape, RadarConfig, read_imu_csv};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::io::{BufReader, Write};
@@ -20,22 +20,6 @@ fn read_frames(
     strict: bool,
     offset_binary: bool,
 ) -> Result<(Vec<Complex32>, usize, Option<String>), String> {
-    match std::fs::metadata(path) {
-        Ok(m) if m.is_dir() => {
-            return Err(format!(
-                "{}: byte offset 0: is a directory, not a .bin capture",
-                path.display()
-            ));
-        }
-        Ok(m) if m.is_file() && m.len() == 0 => {
-            return Err(format!(
-                "{}: byte offset 0: empty file: no frame ({} bytes per frame)",
-                path.display(),
-                cfg.bytes_per_frame()
-            ));
-        }
-        _ => {}
-    }
     let r = if strict {
         BinReader::open_strict(path, cfg)
     } else {
@@ -122,7 +106,7 @@ pub(crate) fn write_bin(
         .unwrap_or(Path::new("."))
         .to_path_buf();
     py.detach(|| -> Result<(), PyErrLike> {
-        let mut st = Staged::new(&dir);
+        let mut st = StagedCapture::new(&dir);
         let mut w = BinWriter::new(st.create(&name)?, c)?;
         for f in &frames {
             w.write_frame(f)?;

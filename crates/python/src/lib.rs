@@ -6,6 +6,7 @@
 //! in-process methods ([`bench`]). Every call that synthesises or estimates releases the GIL and
 //! runs on a rayon pool of the size asked for; every failure is a Python exception carrying the
 //! CLI's own one-line message (file, line or byte offset, field).
+#![warn(unreachable_pub, unnameable_types)]
 
 use pyo3::prelude::*;
 

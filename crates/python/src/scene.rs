@@ -1,14 +1,13 @@
 //! `egoradar.Scene` and its simulation: the same path as `egoradar simulate`
-//! (`egoradar_bench::capture::write_capture`), into NumPy arrays instead of files.
+//! (`egoradar_bench::write_capture`), into NumPy arrays instead of files.
 
 use crate::array::{columns, complex_array, cube_shape};
 use crate::cfg::PyRadarConfig;
 use crate::errors::{failure, input};
-use egoradar_bench::truth_csv::{
+use egoradar_bench::{
     TRUTH_CHIRPS_CSV_HEADER, TRUTH_CSV_HEADER, chirp_row_values, frame_row_values,
 };
-use egoradar_radar::imu::IMU_CSV_HEADER;
-use egoradar_radar::{AdcFrame, Complex32, FrameShape, ImuSample};
+use egoradar_radar::{AdcFrame, Complex32, FrameShape, IMU_CSV_HEADER, ImuSample};
 use egoradar_scene::{Scene, SimWorld};
 use egoradar_signal::{SignalSettings, Synthesizer};
 use pyo3::prelude::*;
@@ -164,18 +163,9 @@ impl PyScene {
             .map_err(input)?;
         // The one scene validation (`scene check` runs it too): no frame, or a path past v_max.
         scene.check_world(&world).map_err(input)?;
-        let available = world.num_frames();
-        let frames = match frames {
-            Some(0) => return Err(input("frames: must be at least 1")),
-            Some(n) if n > available => {
-                return Err(input(format!(
-                    "frames: {n} frames asked, but {} lasts {} frames ({} s)",
-                    scene.name, available, scene.spec.duration_s
-                )));
-            }
-            Some(n) => n,
-            None => available,
-        };
+        let frames = scene
+            .frames_to_run(&world, frames)
+            .map_err(|e| input(format!("frames: {e}")))?;
         let sim = py
             .detach(|| pool.install(|| simulate(scene, &world, &settings, frames, seed)))
             .map_err(failure)?;

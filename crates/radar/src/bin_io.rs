@@ -29,6 +29,26 @@ pub enum BinError {
         /// The operating system's message.
         msg: String,
     },
+    /// The path is a directory ([`BinReader::open`]).
+    #[error(
+        "{}byte offset 0: is a directory, not a .bin capture",
+        path_prefix(path)
+    )]
+    IsDirectory {
+        /// The directory.
+        path: Option<PathBuf>,
+    },
+    /// A regular file of zero bytes: a capture that recorded nothing ([`BinReader::open`]).
+    #[error(
+        "{}byte offset 0: empty file: no frame ({bytes_per_frame} bytes per frame)",
+        path_prefix(path)
+    )]
+    Empty {
+        /// The file.
+        path: Option<PathBuf>,
+        /// Bytes per frame expected from the config.
+        bytes_per_frame: u64,
+    },
     /// The stream ended inside a frame.
     #[error(
         "{}byte offset {offset}: frame {frame} is truncated: {got} of {expected} bytes",
@@ -169,6 +189,8 @@ impl BinError {
     pub fn with_path(mut self, p: &Path) -> Self {
         match &mut self {
             BinError::Io { path, .. }
+            | BinError::IsDirectory { path }
+            | BinError::Empty { path, .. }
             | BinError::Truncated { path, .. }
             | BinError::SizeMismatch { path, .. }
             | BinError::TooManyFrames { path, .. }
@@ -612,8 +634,22 @@ impl BinReader<BufReader<File>> {
             msg: e.to_string(),
         };
         let f = File::open(path).map_err(io)?;
-        let len = f.metadata().map_err(io)?.len();
+        let meta = f.metadata().map_err(io)?;
+        let len = meta.len();
         let bpf = layout.bytes_per_frame() as u64;
+        // A directory opens on Unix but is no capture; an empty regular file has no frame
+        // (devices and FIFOs report length 0 and are read as streams).
+        if meta.is_dir() {
+            return Err(BinError::IsDirectory {
+                path: Some(path.to_path_buf()),
+            });
+        }
+        if meta.is_file() && len == 0 {
+            return Err(BinError::Empty {
+                path: Some(path.to_path_buf()),
+                bytes_per_frame: bpf,
+            });
+        }
         let mut partial = None;
         if let Some(whole) = len.checked_div(bpf) {
             let rem = len % bpf;

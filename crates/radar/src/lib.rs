@@ -3,13 +3,14 @@
 //!
 //! API boundary: every other crate sees the device only through this crate, and a real capture
 //! enters the pipeline here, indistinguishable from a simulated one.
+#![warn(unreachable_pub, unnameable_types)]
 
 mod bin_io;
-pub mod cfg;
-pub mod device;
+mod cfg;
+mod device;
 mod frame;
-pub mod geometry;
-pub mod imu;
+mod geometry;
+mod imu;
 mod offset_binary;
 mod packet;
 mod pcap;
@@ -19,10 +20,17 @@ mod source;
 pub use bin_io::{
     BinError, BinLayout, BinReader, BinWriter, PartialFrame, WordGrouping, read_capture,
 };
-pub use cfg::{CfgError, CfgErrorKind, IqOrder, RadarConfig, SPEED_OF_LIGHT_M_S, VelocityAxis};
+pub use cfg::{
+    AdcBits, AdcCfg, AdcFormat, AdcbufCfg, CfgError, CfgErrorKind, CfgLine, ChannelCfg, ChirpCfg,
+    ChirpParams, CommandLines, FrameCfg, IqOrder, MAX_LINE_BYTES, MAX_TOKENS, OtherCommand,
+    ProfileCfg, RadarConfig, SPEED_OF_LIGHT_M_S, VelocityAxis, limits,
+};
+pub use device::{BOARDS, Board, DeviceEvidence, DeviceFamily, DeviceInfo};
 pub use frame::{AdcFrame, FrameShape};
-pub use geometry::{ArrayGeometry, VirtualArray, VirtualChannel};
-pub use imu::ImuSample;
+pub use geometry::{
+    ANTENNA_DESIGN_FREQ_HZ, ArrayGeometry, VirtualArray, VirtualChannel, element_spacing_m,
+};
+pub use imu::{IMU_CSV_HEADER, ImuCsvError, ImuSample, read_imu_csv, write_imu_csv};
 pub use num_complex::Complex32;
 pub use offset_binary::{OffsetBinaryCheck, offset_binary_to_twos_complement};
 pub use packet::{

@@ -1,7 +1,6 @@
 //! The real TI cfgs of `tests/data/ti_cfg/` (PROVENANCE.md there): each parses for the board it
 //! was written for, or is refused with a message that says why — a table of expected outcomes.
-use egoradar_radar::device::Board;
-use egoradar_radar::{ArrayGeometry, RadarConfig, VirtualArray};
+use egoradar_radar::{ArrayGeometry, Board, RadarConfig, VirtualArray};
 
 enum Want {
     /// Parses; the board, and a word of the evidence it was told by.

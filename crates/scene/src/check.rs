@@ -29,7 +29,45 @@ pub struct SceneSummary {
     pub radar_max_velocity_m_s: f64,
 }
 
+/// Why a run cannot make the frames asked of a world ([`Scene::frames_to_run`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FrameCountError {
+    /// Zero frames asked.
+    #[error("must be at least 1")]
+    Zero,
+    /// More frames asked than the scene's duration holds.
+    #[error("{asked} frames asked, but {scene} lasts {available} frames ({duration_s} s)")]
+    TooMany {
+        /// Frames asked.
+        asked: u64,
+        /// The scene's name (its file, as loaded).
+        scene: String,
+        /// Frames the world holds.
+        available: u64,
+        /// The scene's duration (s).
+        duration_s: f64,
+    },
+}
+
 impl Scene {
+    /// The frames a run makes of `w` when `asked` frames are asked (`None`: every frame of the
+    /// world): the run must make at least one, and no more than the scene lasts — a count is
+    /// never cut silently. Callers name the argument in the message (`--frames: …`).
+    pub fn frames_to_run(&self, w: &SimWorld, asked: Option<u64>) -> Result<u64, FrameCountError> {
+        let available = w.num_frames();
+        match asked {
+            Some(0) => Err(FrameCountError::Zero),
+            Some(n) if n > available => Err(FrameCountError::TooMany {
+                asked: n,
+                scene: self.name.clone(),
+                available,
+                duration_s: self.spec.duration_s,
+            }),
+            Some(n) => Ok(n),
+            None => Ok(available),
+        }
+    }
+
     /// Build and summarise; a direct path whose radial speed `L̇/2` exceeds the radar's max
     /// velocity is an error naming the speed field of its mover (or of the platform).
     pub fn check(&self) -> Result<SceneSummary, SceneError> {

@@ -118,14 +118,14 @@ impl BodyState {
 
 /// A sum of sinusoids `Σ A_i sin(2π f_i t + φ_i)` with exact derivatives.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Oscillator {
+pub(crate) struct Oscillator {
     /// `(amplitude, frequency_hz, phase_rad)` terms.
     pub terms: Vec<(f64, f64, f64)>,
 }
 
 impl Oscillator {
     /// Value, first and second time derivative at `t_s`.
-    pub fn eval(&self, t_s: f64) -> (f64, f64, f64) {
+    pub(crate) fn eval(&self, t_s: f64) -> (f64, f64, f64) {
         let mut out = (0.0, 0.0, 0.0);
         for &(a, f, ph) in &self.terms {
             let w = std::f64::consts::TAU * f;
@@ -139,7 +139,7 @@ impl Oscillator {
 
     /// A band of `n` seeded sinusoids between `f_lo` and `f_hi` with total RMS `rms`
     /// (each term has amplitude `rms·√(2/n)`, so the sum's RMS is `rms`).
-    pub fn band(rng: &mut impl rand::Rng, n: usize, f_lo: f64, f_hi: f64, rms: f64) -> Self {
+    pub(crate) fn band(rng: &mut impl rand::Rng, n: usize, f_lo: f64, f_hi: f64, rms: f64) -> Self {
         use rand::RngExt;
         if rms <= 0.0 || n == 0 {
             return Oscillator::default();
@@ -158,7 +158,7 @@ impl Oscillator {
 
 /// One recorded rapier step: origin position and orientation.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepSample {
+pub(crate) struct StepSample {
     /// Body origin (m).
     pub pos: Vector3<f64>,
     /// world_from_body.
@@ -192,7 +192,7 @@ pub struct StepSample {
 /// Memory: 56 B per step for the samples + 24 B for the per-step rotation vector = 80 B per
 /// body per step (60 s at 1 kHz: 4.8 MB per body).
 #[derive(Debug, Clone)]
-pub struct Trajectory {
+pub(crate) struct Trajectory {
     t0_s: f64,
     dt_s: f64,
     samples: Vec<StepSample>,
@@ -207,7 +207,7 @@ pub(crate) fn bytes_per_step() -> usize {
 
 impl Trajectory {
     /// A table from samples at `t0_s + k·dt_s` (at least four).
-    pub fn new(t0_s: f64, dt_s: f64, samples: Vec<StepSample>) -> Self {
+    pub(crate) fn new(t0_s: f64, dt_s: f64, samples: Vec<StepSample>) -> Self {
         assert!(
             samples.len() >= 4,
             "a cubic B-spline needs four control points"
@@ -225,7 +225,7 @@ impl Trajectory {
     }
 
     /// The interpolated state at `t_s` (see the type's formulas).
-    pub fn eval(&self, t_s: f64) -> BodyState {
+    pub(crate) fn eval(&self, t_s: f64) -> BodyState {
         let n = self.samples.len();
         let h = self.dt_s;
         let x = (t_s - self.t0_s) / h;

@@ -7,6 +7,7 @@
 //!
 //! API boundary: our public types use nalgebra f64 (`Vector3`, `UnitQuaternion`, `Isometry3`);
 //! rapier's glam types stay inside `rapier_sim` and `prop`.
+#![warn(unreachable_pub, unnameable_types)]
 
 mod build;
 mod check;
@@ -23,7 +24,7 @@ pub mod spec;
 mod validate;
 mod world;
 
-pub use check::SceneSummary;
+pub use check::{FrameCountError, SceneSummary};
 pub use error::{SceneError, SceneErrorKind};
 pub use kin::BodyState;
 pub use limits::{Limits, human_bytes, limits, set_limits};

@@ -58,7 +58,7 @@ pub fn limits() -> Limits {
 }
 
 /// Bytes held per point scatterer: the struct and its source label (`reflectors[12]`).
-pub fn bytes_per_scatterer() -> u64 {
+pub(crate) fn bytes_per_scatterer() -> u64 {
     (std::mem::size_of::<crate::objects::Scatterer>() + 16) as u64
 }
 

@@ -12,7 +12,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// Where a scatterer is and how it moves.
 #[derive(Debug, Clone)]
-pub enum Anchor {
+pub(crate) enum Anchor {
     /// Fixed world position (m).
     Static(Vector3<f64>),
     /// Fixed point `local` (m) of mover body `body`.
@@ -39,7 +39,7 @@ pub enum Anchor {
 /// Aspect dependence: `σ(θ) = σ0 · 2^(−(2θ/bw)²)`, θ the angle between the incidence direction
 /// and `axis` (half power at θ = bw/2), zero beyond 90°.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Aspect {
+pub(crate) struct Aspect {
     /// Pattern axis, world (static) or mover frame (dynamic) (unit).
     pub axis: Vector3<f64>,
     /// Half-power full width (rad).
@@ -48,7 +48,7 @@ pub struct Aspect {
 
 impl Aspect {
     /// Power gain for incidence direction `dir` (unit, pointing from the scatterer outwards).
-    pub fn gain(&self, dir: &Vector3<f64>) -> f64 {
+    pub(crate) fn gain(&self, dir: &Vector3<f64>) -> f64 {
         let c = self.axis.dot(dir).clamp(-1.0, 1.0);
         if c <= 0.0 {
             return 0.0;
@@ -61,7 +61,7 @@ impl Aspect {
 
 /// One point scatterer.
 #[derive(Debug, Clone)]
-pub struct Scatterer {
+pub(crate) struct Scatterer {
     /// Motion.
     pub anchor: Anchor,
     /// Peak RCS (m²).
@@ -82,7 +82,7 @@ pub struct Scatterer {
 
 /// An occluding box.
 #[derive(Debug, Clone)]
-pub struct Occluder {
+pub(crate) struct Occluder {
     /// Half extents (m).
     pub half_extents_m: Vector3<f64>,
     /// Pose: world (mover = None) or in the mover frame.
@@ -97,7 +97,7 @@ pub struct Occluder {
 
 /// A finite specular rectangle.
 #[derive(Debug, Clone)]
-pub struct Plane {
+pub(crate) struct Plane {
     /// Centre (m).
     pub center_m: Vector3<f64>,
     /// Unit normal.
@@ -122,19 +122,19 @@ pub struct Plane {
 
 impl Plane {
     /// Mirror a point: `x − 2n(n·(x − c))`.
-    pub fn mirror_point(&self, x: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn mirror_point(&self, x: &Vector3<f64>) -> Vector3<f64> {
         x - self.normal * (2.0 * self.normal.dot(&(x - self.center_m)))
     }
     /// Mirror a direction (the linear part).
-    pub fn mirror_vec(&self, x: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn mirror_vec(&self, x: &Vector3<f64>) -> Vector3<f64> {
         x - self.normal * (2.0 * self.normal.dot(x))
     }
     /// Signed distance of `x` from the plane (m).
-    pub fn distance(&self, x: &Vector3<f64>) -> f64 {
+    pub(crate) fn distance(&self, x: &Vector3<f64>) -> f64 {
         self.normal.dot(&(x - self.center_m))
     }
     /// Whether a point on the plane lies inside the rectangle.
-    pub fn contains(&self, x: &Vector3<f64>) -> bool {
+    pub(crate) fn contains(&self, x: &Vector3<f64>) -> bool {
         let d = x - self.center_m;
         d.dot(&self.u).abs() <= self.half_u_m && d.dot(&self.v).abs() <= self.half_v_m
     }
@@ -142,7 +142,7 @@ impl Plane {
 
 /// The motion of a mover's frame (x forward along its path, z up).
 #[derive(Debug, Clone)]
-pub struct MoverMotion {
+pub(crate) struct MoverMotion {
     /// Path and speed.
     pub path: PathMotion,
     /// Vertical bounce of the frame (m) — the walker's gait; empty for cars.
@@ -153,7 +153,7 @@ pub struct MoverMotion {
 
 impl MoverMotion {
     /// world_from_mover at `t_s`.
-    pub fn state(&self, t_s: f64) -> BodyState {
+    pub(crate) fn state(&self, t_s: f64) -> BodyState {
         let base = self.path.state(t_s);
         if self.bounce.terms.is_empty() {
             return base;
@@ -169,7 +169,7 @@ impl MoverMotion {
 
 /// State of a scatterer at `t_s`: position, velocity, acceleration (world) and, for aspect
 /// evaluation, the rotation of its frame.
-pub fn scatterer_kinematics(
+pub(crate) fn scatterer_kinematics(
     s: &Scatterer,
     movers: &[MoverMotion],
     t_s: f64,
@@ -211,7 +211,7 @@ pub fn scatterer_kinematics(
 }
 
 /// World pose of an occluder at `t_s`.
-pub fn occluder_pose(o: &Occluder, movers: &[MoverMotion], t_s: f64) -> Isometry3<f64> {
+pub(crate) fn occluder_pose(o: &Occluder, movers: &[MoverMotion], t_s: f64) -> Isometry3<f64> {
     match o.mover {
         None => o.pose,
         Some(m) => movers[m].state(t_s).isometry() * o.pose,
@@ -219,11 +219,11 @@ pub fn occluder_pose(o: &Occluder, movers: &[MoverMotion], t_s: f64) -> Isometry
 }
 
 /// A yaw rotation about world z (rad).
-pub fn yaw(rad: f64) -> UnitQuaternion<f64> {
+pub(crate) fn yaw(rad: f64) -> UnitQuaternion<f64> {
     UnitQuaternion::from_axis_angle(&Vector3::z_axis(), rad)
 }
 
 /// An isometry from a translation and a yaw (rad).
-pub fn iso(p: Vector3<f64>, yaw_rad: f64) -> Isometry3<f64> {
+pub(crate) fn iso(p: Vector3<f64>, yaw_rad: f64) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(p), yaw(yaw_rad))
 }

@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 
 /// A path segment.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Segment {
+pub(crate) enum Segment {
     /// Straight of the given length (m).
     Straight(f64),
     /// Arc: signed curvature κ = ±1/R (1/m, positive = left) and length (m).
@@ -33,7 +33,7 @@ struct SegStart {
 
 /// A speed profile: knots `(t_s, v_m_s)`, linear between, constant outside.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SpeedProfile {
+pub(crate) struct SpeedProfile {
     knots: Vec<(f64, f64)>,
     /// Arc length at each knot (m).
     s_at: Vec<f64>,
@@ -41,12 +41,12 @@ pub struct SpeedProfile {
 
 impl SpeedProfile {
     /// A constant speed.
-    pub fn constant(v: f64) -> Self {
+    pub(crate) fn constant(v: f64) -> Self {
         SpeedProfile::new(vec![(0.0, v)])
     }
 
     /// From knots with increasing times (at least one).
-    pub fn new(knots: Vec<(f64, f64)>) -> Self {
+    pub(crate) fn new(knots: Vec<(f64, f64)>) -> Self {
         let mut s_at = vec![0.0];
         for w in knots.windows(2) {
             let last = *s_at.last().unwrap_or(&0.0);
@@ -56,7 +56,7 @@ impl SpeedProfile {
     }
 
     /// `(s, ṡ, s̈)` at `t_s`, with s(0) = 0.
-    pub fn eval(&self, t_s: f64) -> (f64, f64, f64) {
+    pub(crate) fn eval(&self, t_s: f64) -> (f64, f64, f64) {
         let (s, v, a) = self.raw(t_s);
         (s - self.raw(0.0).0, v, a)
     }
@@ -82,7 +82,7 @@ impl SpeedProfile {
 
 /// A planar path with a speed profile, at height `z_m`.
 #[derive(Debug, Clone)]
-pub struct PathMotion {
+pub(crate) struct PathMotion {
     segs: Vec<SegStart>,
     end: (f64, [f64; 2], f64),
     start: ([f64; 2], f64),
@@ -93,7 +93,7 @@ pub struct PathMotion {
 
 impl PathMotion {
     /// Build from a start point, heading (rad, CCW from +x), segments and profile.
-    pub fn new(
+    pub(crate) fn new(
         start: [f64; 2],
         z_m: f64,
         heading_rad: f64,
@@ -150,7 +150,7 @@ impl PathMotion {
     }
 
     /// The moving frame (x along the path, z up) at `t_s`, with exact derivatives.
-    pub fn state(&self, t_s: f64) -> BodyState {
+    pub(crate) fn state(&self, t_s: f64) -> BodyState {
         let (s, sd, sdd) = self.profile.eval(t_s);
         let (p, psi, kappa) = self.geometry(s);
         let (sn, cs) = psi.sin_cos();
@@ -169,7 +169,7 @@ impl PathMotion {
     /// Segments from waypoints, corners rounded by arcs of `radius_m` (tangent length
     /// `R·tan(|Δ|/2)` cut from both neighbours). Returns the start, heading and segments, or
     /// the index of the waypoint whose corner does not fit.
-    pub fn from_waypoints(
+    pub(crate) fn from_waypoints(
         wp: &[[f64; 2]],
         radius_m: f64,
     ) -> Result<([f64; 2], f64, Vec<Segment>), usize> {

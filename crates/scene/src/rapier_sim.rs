@@ -17,7 +17,7 @@ use rapier3d_f64::prelude::{
 };
 
 /// Standard gravity (m/s²), world −z.
-pub const G_M_S2: f64 = 9.80665;
+pub(crate) const G_M_S2: f64 = 9.80665;
 
 fn to_na(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x, v.y, v.z)
@@ -41,7 +41,7 @@ fn new_world(dt_s: f64) -> PhysicsWorld {
 
 /// UAV settings resolved to SI.
 #[derive(Debug, Clone)]
-pub struct UavParams {
+pub(crate) struct UavParams {
     /// Mass (kg).
     pub mass_kg: f64,
     /// Reference vertical bob (m), added to the path altitude.
@@ -61,7 +61,7 @@ pub struct UavParams {
 /// desired body z = F/|F| with yaw from the path, then roll/pitch wobble; attitude PD torque
 /// `τ = J·(ω_a²·e_R − 2ζω_a·ω_body)` with `e_R` the rotation vector of `R⁻¹R_d`; thrust
 /// `F·z_body` along the actual body z. Gusts: Gauss–Markov acceleration per axis.
-pub fn simulate_uav(
+pub(crate) fn simulate_uav(
     path: &PathMotion,
     p: &UavParams,
     dt_s: f64,
@@ -165,7 +165,7 @@ pub fn simulate_uav(
 
 /// Handheld settings resolved to SI.
 #[derive(Debug, Clone)]
-pub struct StickParams {
+pub(crate) struct StickParams {
     /// Stick length, pivot to radar (m).
     pub length_m: f64,
     /// Swing amplitude (rad) and frequency (Hz).
@@ -180,7 +180,7 @@ pub struct StickParams {
 /// body (0.25 kg rod + 0.15 kg radar at the tip) whose origin is the pivot, x along the stick,
 /// joined by a revolute joint (axis z) whose position motor tracks
 /// `θ(t) = swing·sin(2π f t)` (acceleration-based, ω_n = 2π·4 Hz, ζ = 0.7), limits ±(swing + 15°).
-pub fn simulate_stick(
+pub(crate) fn simulate_stick(
     hand: &dyn Fn(f64) -> BodyState,
     p: &StickParams,
     dt_s: f64,

@@ -14,12 +14,12 @@ type R = Result<(), SceneError>;
 
 /// Largest coordinate or extent (m) a scene may use. Beyond it a 4 mm wavelength's phase is
 /// lost in f64 rounding and squared lengths start to overflow; no indoor or field scene needs it.
-pub const MAX_COORD_M: f64 = 1e6;
+pub(crate) const MAX_COORD_M: f64 = 1e6;
 
 /// Range of an RCS given in dBsm: −100 dBsm (1e-10 m², far below any noise floor) to
 /// +100 dBsm (1e10 m², beyond any real target); outside it 10^(x/10) under- or overflows in
 /// the radar equation.
-pub const RCS_DBSM_RANGE: (f64, f64) = (-100.0, 100.0);
+pub(crate) const RCS_DBSM_RANGE: (f64, f64) = (-100.0, 100.0);
 
 fn coords(loc: &Locator<'_>, path: &str, v: &[f64]) -> R {
     for (i, x) in v.iter().enumerate() {

@@ -50,9 +50,9 @@ use egoradar_radar::RadarConfig;
 use nalgebra::Vector3;
 
 /// Boltzmann constant (J/K), exact SI value.
-pub const BOLTZMANN_J_PER_K: f64 = 1.380649e-23;
+pub(crate) const BOLTZMANN_J_PER_K: f64 = 1.380649e-23;
 /// Standard noise temperature T0 (K).
-pub const T0_K: f64 = 290.0;
+pub(crate) const T0_K: f64 = 290.0;
 
 /// The patch-antenna power pattern (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,12 +121,12 @@ pub struct ReceiverChain {
 }
 
 /// `10^(db/10)`.
-pub fn db_to_lin(db: f64) -> f64 {
+pub(crate) fn db_to_lin(db: f64) -> f64 {
     10f64.powf(db / 10.0)
 }
 
 /// `10·log10(x)`.
-pub fn lin_to_db(x: f64) -> f64 {
+pub(crate) fn lin_to_db(x: f64) -> f64 {
     10.0 * x.log10()
 }
 

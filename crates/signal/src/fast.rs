@@ -56,11 +56,11 @@ use std::f64::consts::PI;
 use wide::f32x8;
 
 /// Lanes of the recurrence.
-pub const LANES: usize = 16;
+pub(crate) const LANES: usize = 16;
 
 /// Segments per RX row: each lane runs `⌈n_tot/SEGMENTS⌉` steps; the remaining lanes take
 /// further (echo, TX) jobs in the same pass.
-pub const SEGMENTS: usize = 2;
+pub(crate) const SEGMENTS: usize = 2;
 
 type Lane = [f32; LANES];
 
@@ -101,7 +101,7 @@ pub(crate) fn round_ne(x: f64) -> f64 {
 /// |a| ≤ π/4 (remainder < 5e-17), then rotation by `q` quarter turns with the exact
 /// `cos(qπ/2) = 1 − |q|`, `sin(qπ/2) = q·(2 − |q|)` (valid for q ∈ {−2, …, 2}).
 #[inline(always)]
-pub fn cis_cycles(x: f64) -> (f64, f64) {
+pub(crate) fn cis_cycles(x: f64) -> (f64, f64) {
     let r = x - round_ne(x);
     let q = round_ne(4.0 * r);
     let a = 2.0 * PI * (r - 0.25 * q);

@@ -11,7 +11,7 @@ use rand::Rng;
 use wide::f32x4;
 
 /// Fill `out` with independent N(0, 1) draws (the last block is drawn whole and truncated).
-pub fn fill_normals<R: Rng + ?Sized>(rng: &mut R, out: &mut [f32]) {
+pub(crate) fn fill_normals<R: Rng + ?Sized>(rng: &mut R, out: &mut [f32]) {
     const SCALE: f32 = 1.0 / 16_777_216.0;
     let uniform = |w: u32| ((w >> 8) as f32 + 0.5) * SCALE;
     for block in out.chunks_mut(8) {

@@ -22,6 +22,7 @@
 //!   (`many`, `nufft`; [`Synthesis`]); chirps in parallel with rayon.
 //!
 //! [`PointTargets`] is a ready-made source of point scatterers in uniform motion.
+#![warn(unreachable_pub, unnameable_types)]
 
 mod chain;
 mod echo;
@@ -41,7 +42,7 @@ mod synth;
 pub use chain::{AntennaPattern, ReceiverChain};
 pub use echo::{Echo, EchoSource, PathLength};
 pub use error::SignalError;
-pub use hpf::IfHighPass;
+pub use hpf::{IfHighPass, OnePoleHighPass};
 pub use point_targets::{PointTarget, PointTargets};
 pub use settings::{SignalSettings, Synthesis};
 pub use synth::{AUTO_MIN_JOBS, FrameStats, SYNTHESIS_ENV, Synthesizer, processing_gain_db};

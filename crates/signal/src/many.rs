@@ -42,9 +42,9 @@ use std::f64::consts::PI;
 use wide::f32x8;
 
 /// Bound on each truncated expansion, relative to the echo's amplitude.
-pub const TOL_TERM: f64 = 1e-6;
+pub(crate) const TOL_TERM: f64 = 1e-6;
 /// Most interpolation nodes per factor.
-pub const K_MAX: usize = 4;
+pub(crate) const K_MAX: usize = 4;
 
 /// RX slots handled per job (the IWR1843 has 4).
 const RX: usize = 4;

@@ -104,7 +104,7 @@ impl std::fmt::Debug for Gridder {
 
 impl Gridder {
     /// Plan for `n_out` output samples.
-    pub fn new(n_out: usize) -> Gridder {
+    pub(crate) fn new(n_out: usize) -> Gridder {
         let ng = smooth_size((2 * n_out).max(2 * W));
         let centre = n_out / 2;
         let deconv = (0..n_out)
@@ -169,18 +169,18 @@ impl Gridder {
     }
 
     /// Scratch length the FFT needs.
-    pub fn fft_scratch_len(&self) -> usize {
+    pub(crate) fn fft_scratch_len(&self) -> usize {
         self.fft.get_inplace_scratch_len()
     }
 
     /// Length of a padded spreading buffer: grid index `l` is stored at `l + W/2 − 1`.
-    pub fn padded_len(&self) -> usize {
+    pub(crate) fn padded_len(&self) -> usize {
         self.ng + W - 1
     }
 
     /// Position of frequency `f_cyc` (cycles/sample): first padded index and the 8 tap weights.
     #[inline(always)]
-    pub fn taps(&self, f_cyc: f64) -> (usize, f32x8) {
+    pub(crate) fn taps(&self, f_cyc: f64) -> (usize, f32x8) {
         // frac(f) without libm `floor` (a call on baseline x86-64): reduce to [−½, ½] by the
         // rounding trick, shift negatives by one turn, truncate (exact for x ≥ 0).
         let r = f_cyc - round_ne(f_cyc);
@@ -200,7 +200,7 @@ impl Gridder {
 
     /// Fold a padded buffer pair (re, im) onto the periodic grid as complex samples in `out`
     /// (`ng` long), then inverse-FFT it in place.
-    pub fn fold_fft(
+    pub(crate) fn fold_fft(
         &self,
         re: &[f32],
         im: &[f32],
@@ -223,7 +223,7 @@ impl Gridder {
 
     /// FFT bin holding output sample `n` (`m = n − n_c` mod `Ng`).
     #[inline(always)]
-    pub fn bin(&self, n: usize) -> usize {
+    pub(crate) fn bin(&self, n: usize) -> usize {
         (n + self.ng - self.centre) % self.ng
     }
 }

@@ -26,7 +26,7 @@ use std::sync::Arc;
 
 /// The SSB phase-noise PSD `L(f)` (linear, rad²/Hz) from a `[offset_hz, dbc_per_hz]` table:
 /// linear in dB over log10 f, flat below the first point, −20 dB/decade beyond the last.
-pub fn psd_lin(table: &[[f64; 2]], f_hz: f64) -> f64 {
+pub(crate) fn psd_lin(table: &[[f64; 2]], f_hz: f64) -> f64 {
     let f = f_hz.abs();
     let db = match table {
         [] => return 0.0,
@@ -48,7 +48,7 @@ pub fn psd_lin(table: &[[f64; 2]], f_hz: f64) -> f64 {
 
 /// Per-chirp generator of the LO frequency-noise sequence `ω_n` (rad/s).
 #[derive(Clone)]
-pub struct PhaseNoise {
+pub(crate) struct PhaseNoise {
     /// `sqrt(S_ω(f_k)·Δf)` (rad/s) for `k = 0..M`: `E|X_k|²` is its square.
     sigma: Vec<f64>,
     fft: Arc<dyn Fft<f64>>,
@@ -67,7 +67,7 @@ impl std::fmt::Debug for PhaseNoise {
 
 impl PhaseNoise {
     /// Plan for chirps of `len` samples at `fs_hz`.
-    pub fn new(table: &[[f64; 2]], fs_hz: f64, len: usize) -> Self {
+    pub(crate) fn new(table: &[[f64; 2]], fs_hz: f64, len: usize) -> Self {
         let m = len.max(2).next_multiple_of(16);
         let df = fs_hz / m as f64;
         let sigma = (0..m)
@@ -88,18 +88,18 @@ impl PhaseNoise {
 
     /// Expected variance of `ω_n` ((rad/s)²); the tests' check of the PSD integral.
     #[cfg(test)]
-    pub fn omega_variance(&self) -> f64 {
+    pub(crate) fn omega_variance(&self) -> f64 {
         self.sigma.iter().map(|s| s * s).sum()
     }
 
     /// FFT length M.
-    pub fn fft_len(&self) -> usize {
+    pub(crate) fn fft_len(&self) -> usize {
         self.sigma.len()
     }
 
     /// Draw one chirp's `ω_n` into `out[..len]` (M normals: Re and Im of bins 1..M/2, then
     /// bin M/2); `buf`, `normals` and `scratch` are resized as needed.
-    pub fn draw<R: Rng + ?Sized>(
+    pub(crate) fn draw<R: Rng + ?Sized>(
         &self,
         rng: &mut R,
         buf: &mut Vec<Complex64>,

@@ -17,7 +17,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// SplitMix64 finaliser of `x + golden` (a bijection on u64).
 #[inline]
-pub fn splitmix64(x: u64) -> u64 {
+pub(crate) fn splitmix64(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -25,13 +25,18 @@ pub fn splitmix64(x: u64) -> u64 {
 }
 
 /// The key of one chirp's stream (see the module docs).
-pub fn chirp_key(seed: u64, frame: u64, loop_index: usize, chirp: usize) -> u64 {
+pub(crate) fn chirp_key(seed: u64, frame: u64, loop_index: usize, chirp: usize) -> u64 {
     let lc = ((loop_index as u64) << 20) | chirp as u64;
     splitmix64(splitmix64(splitmix64(seed) ^ frame) ^ lc)
 }
 
 /// The generator of one chirp.
-pub fn chirp_rng(seed: u64, frame: u64, loop_index: usize, chirp: usize) -> Xoshiro256PlusPlus {
+pub(crate) fn chirp_rng(
+    seed: u64,
+    frame: u64,
+    loop_index: usize,
+    chirp: usize,
+) -> Xoshiro256PlusPlus {
     Xoshiro256PlusPlus::seed_from_u64(chirp_key(seed, frame, loop_index, chirp))
 }
 

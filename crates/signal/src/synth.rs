@@ -97,7 +97,7 @@ pub(crate) struct ChirpTiming {
 }
 
 impl ChirpTiming {
-    pub fn n_total(&self) -> usize {
+    pub(crate) fn n_total(&self) -> usize {
         self.n_pre + self.n_adc
     }
 }

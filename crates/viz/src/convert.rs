@@ -11,7 +11,7 @@ pub const DYNAMIC_RGB: [u8; 3] = [245, 140, 20];
 /// Colour of unlabelled detections: grey.
 pub const UNLABELED_RGB: [u8; 3] = [150, 150, 150];
 /// Colour of the truth series: near-white (visible on rerun's dark theme).
-pub const TRUTH_RGB: [u8; 3] = [235, 235, 235];
+pub(crate) const TRUTH_RGB: [u8; 3] = [235, 235, 235];
 
 /// Series colours for estimators, in order of first appearance (cycled).
 const METHOD_PALETTE: [[u8; 3]; 8] = [
@@ -26,7 +26,7 @@ const METHOD_PALETTE: [[u8; 3]; 8] = [
 ];
 
 /// Colour for the `index`-th estimator series.
-pub fn method_rgb(index: usize) -> [u8; 3] {
+pub(crate) fn method_rgb(index: usize) -> [u8; 3] {
     METHOD_PALETTE[index % METHOD_PALETTE.len()]
 }
 
@@ -61,13 +61,13 @@ pub fn radar_xyz(point: &PointView) -> [f64; 3] {
 }
 
 /// Narrow a position to rerun's f32 (sub-µm at the metre scales of a scene).
-pub fn f32x3(p: [f64; 3]) -> [f32; 3] {
+pub(crate) fn f32x3(p: [f64; 3]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, p[2] as f32]
 }
 
 /// Normalise a quaternion `[x, y, z, w]` and narrow it to f32; `None` if it is not finite or
 /// has (near) zero norm, i.e. is not a rotation.
-pub fn unit_quat_f32(q: [f64; 4]) -> Option<[f32; 4]> {
+pub(crate) fn unit_quat_f32(q: [f64; 4]) -> Option<[f32; 4]> {
     let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
     if !norm.is_finite() || norm < 1e-12 {
         return None;

@@ -16,6 +16,7 @@
 //! rec.finish()?; // footer written (dropping the recorder does the same)
 //! # Ok(()) }
 //! ```
+#![warn(unreachable_pub, unnameable_types)]
 
 mod convert;
 mod error;

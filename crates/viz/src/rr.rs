@@ -5,8 +5,8 @@
 //! platform client, OAuth with TLS, the entity database). Depending on the three crates directly
 //! and re-exporting what we use keeps `.rrd` writing identical at a fraction of the build.
 
-pub use re_chunk::TimeColumn;
-pub use re_sdk::*;
-pub use re_sdk_types::archetypes::*;
-pub use re_sdk_types::components::TextLogLevel;
-pub use re_sdk_types::{components, datatypes};
+pub(crate) use re_chunk::TimeColumn;
+pub(crate) use re_sdk::*;
+pub(crate) use re_sdk_types::archetypes::*;
+pub(crate) use re_sdk_types::components::TextLogLevel;
+pub(crate) use re_sdk_types::{components, datatypes};

@@ -37,13 +37,11 @@ fn rows(method: &str, err_m_s: f64, estimated: u64) -> Vec<ResultRow> {
                 label: "l",
                 platform: "ugv",
             };
-            let mut r = ResultRow::without_estimate(
+            let mut r = ResultRow::pending(
                 tag,
                 f,
                 0.1 * f as f64,
-                v,
-                [0.0, v, 0.0],
-                0.0,
+                crate::results::RowTruth::from_velocity([0.0, v, 0.0]),
                 method,
                 None,
             );

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 /// Grouped bars of MAE (over estimated frames) per method and group. A bar is pale when the
 /// method estimated fewer than [`MIN_COVERAGE`] of the group's frames; `–` marks no estimate.
 /// Groups without any frame are left out; with none left, nothing is written.
-pub fn mae_bars(
+pub(crate) fn mae_bars(
     dir: &Path,
     stem: &str,
     title: &str,

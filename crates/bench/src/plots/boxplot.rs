@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 /// Box plot of |error| per method. Box: quartiles; line: median; whiskers: 5th–95th
 /// percentile; dots: frames beyond the whiskers; triangles: frames beyond the axis (counted).
 /// Only frames with an estimate enter; each method's `estimated/frames` is under its name.
-pub fn error_boxplot(
+pub(crate) fn error_boxplot(
     dir: &Path,
     rows: &[ResultRow],
     methods: &[String],

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// estimates as its markers, joined only across consecutive frames that both have an estimate
 /// (a frame without one leaves a gap). The y range covers the truth plus three times the 90th
 /// percentile of |error| over all methods; estimates beyond it are triangles at the edge.
-pub fn time_series(
+pub(crate) fn time_series(
     dir: &Path,
     scene: &str,
     rows: &[ResultRow],

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// Error against a swept parameter: MAE per method (lines and markers, over estimated
 /// frames), the RMS Cramér–Rao bound (dashed black) and the Doppler bin width (grey) — log y;
 /// log x for speed. The y axis holds the bound and every MAE (nothing is clipped).
-pub fn sweep_plot(
+pub(crate) fn sweep_plot(
     dir: &Path,
     param: crate::sweep::SweepParam,
     points: &[&crate::sweep::SweepPoint],

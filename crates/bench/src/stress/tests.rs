@@ -47,13 +47,11 @@ fn rows_at(x: f64, frames: u64, scale: &dyn Fn(f64) -> f64) -> Vec<ResultRow> {
     };
     (0..frames)
         .map(|i| {
-            let mut r = ResultRow::without_estimate(
+            let mut r = ResultRow::pending(
                 tag,
                 i,
                 0.1 * i as f64,
-                0.2,
-                [0.0, 0.2, 0.0],
-                0.0,
+                crate::results::RowTruth::from_velocity([0.0, 0.2, 0.0]),
                 "m",
                 None,
             );
@@ -241,7 +239,16 @@ fn no_estimate_is_broken_for_an_error_metric_and_coverage_decides_on_fractions()
         platform: "ugv",
     };
     let rows: Vec<ResultRow> = (0..8)
-        .map(|i| ResultRow::without_estimate(tag, i, 0.0, 0.2, [0.0; 3], 0.0, "m", None))
+        .map(|i| {
+            ResultRow::pending(
+                tag,
+                i,
+                0.0,
+                crate::results::RowTruth::from_velocity([0.0, 0.2, 0.0]),
+                "m",
+                None,
+            )
+        })
         .collect();
     let refs: Vec<&ResultRow> = rows.iter().collect();
     let st = decide(&refs, &parse_until("mae > 1 mm/s").unwrap(), 0);

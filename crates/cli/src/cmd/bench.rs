@@ -4,12 +4,11 @@
 
 use crate::fail::bad_input;
 use clap::{Args, Subcommand};
-use egoradar_bench::external::{ExternalOptions, run_suite_with_externals};
-use egoradar_bench::output::{Extras, merge, write_outputs, write_outputs_with};
-use egoradar_bench::run::{Progress, RunOptions};
-use egoradar_bench::session::{RunPlan, SuiteRun, check_suite};
-use egoradar_bench::staging::StagedDir;
-use egoradar_bench::suite::{SuiteEntry, embedded_suite, folder_suite, shard};
+use egoradar_bench::{
+    ExternalOptions, Extras, Progress, RunOptions, RunPlan, StagedDir, SuiteEntry, SuiteRun,
+    check_suite, embedded_suite, folder_suite, merge_shards, run_suite_with_externals, shard_suite,
+    write_outputs, write_outputs_with,
+};
 use std::path::PathBuf;
 
 /// Arguments of `bench`.
@@ -78,7 +77,7 @@ pub struct RunArgs {
     #[arg(long = "external", value_name = "NAME=COMMAND")]
     pub externals: Vec<String>,
     /// Seconds an external may run on one scene before its process group is killed.
-    #[arg(long, value_name = "SECS", default_value_t = egoradar_bench::external::DEFAULT_TIMEOUT_S)]
+    #[arg(long, value_name = "SECS", default_value_t = egoradar_bench::EXTERNAL_DEFAULT_TIMEOUT_S)]
     pub external_timeout: f64,
     /// Write one rerun recording per scene into this folder (`<scene>.rrd`).
     #[arg(long)]
@@ -116,7 +115,7 @@ fn parse_shard(s: &str) -> anyhow::Result<(usize, usize)> {
 /// Run `bench`.
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     if let Some(BenchCmd::Merge { dirs, out }) = a.cmd {
-        let (mut rows, meta) = merge(&dirs).map_err(bad_input)?;
+        let (mut rows, meta) = merge_shards(&dirs).map_err(bad_input)?;
         let stage = StagedDir::new(&out)?;
         write_outputs(stage.path(), &mut rows, &meta)?;
         stage.commit()?;
@@ -142,9 +141,9 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         return Err(bad_input("--junit: needs --limits or --baseline"));
     }
     let methods = parse_methods(&r.methods)?;
-    let ext = ExternalOptions::parse(&r.externals, r.external_timeout).map_err(bad_input)?;
+    let ext = ExternalOptions::parse(&r.externals, r.external_timeout)?;
     let (entries, suite): (Vec<SuiteEntry>, String) = match &r.suite_dir {
-        Some(d) => (folder_suite(d).map_err(bad_input)?, d.display().to_string()),
+        Some(d) => (folder_suite(d)?, d.display().to_string()),
         None => (embedded_suite(), "embedded paper suite".into()),
     };
     let shard_spec = r.shard.as_deref().map(parse_shard).transpose()?;
@@ -161,7 +160,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     // (λ_eff, as every estimator uses).
     let check = pool
         .install(|| check_suite(&entries, r.seed))
-        .map_err(|f| bad_input(f.msg()))?;
+        .map_err(|f| f.cause)?;
     let idents = check.idents.clone();
     let all_methods: Vec<String> = methods.iter().cloned().chain(ext.names()).collect();
     let plan = RunPlan {
@@ -169,7 +168,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         seed: r.seed,
         max_frames: r.frames,
         methods: all_methods.clone(),
-        detector: egoradar_bench::run::detector_name(&r.cfar.front_end().cfar.kind),
+        detector: egoradar_bench::detector_name(&r.cfar.front_end().cfar.kind),
         shard: shard_spec,
     };
     let pre_meta = check.meta(&plan, Vec::new(), Vec::new());
@@ -184,14 +183,13 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let baseline = match &r.baseline {
         Some(d) => {
             let (rows, meta) = super::gate::load_run(d)?;
-            egoradar_bench::compare::check_compatible(&d.display().to_string(), &meta, &pre_meta)
-                .map_err(bad_input)?;
+            egoradar_bench::check_compatible(&d.display().to_string(), &meta, &pre_meta)?;
             Some((d.display().to_string(), rows))
         }
         None => None,
     };
     let entries = match shard_spec {
-        Some((i, n)) => shard(entries, i, n),
+        Some((i, n)) => shard_suite(entries, i, n),
         None => entries,
     };
     let opts = RunOptions {
@@ -207,8 +205,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let n_methods = methods.len() as u64;
     let mut planned = Vec::with_capacity(entries.len());
     for e in &entries {
-        let s = egoradar_bench::run::load(e).map_err(|f| bad_input(f.msg()))?;
-        planned.push(egoradar_bench::run::planned_frames(&s, r.frames));
+        let s = egoradar_bench::load_scene(e).map_err(|f| f.cause)?;
+        planned.push(egoradar_bench::planned_frames(&s, r.frames));
     }
     let per_frame = n_methods + u64::from(!ext.externals.is_empty());
     let total: u64 = planned.iter().map(|f| f * per_frame).sum();
@@ -261,7 +259,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let stage = StagedDir::new(&r.out)?;
     write_outputs_with(stage.path(), &mut rows, &meta, &extras)?;
     stage.commit()?;
-    if let Err(e) = crate::out::print(&egoradar_bench::output::summary_table(&rows))
+    if let Err(e) = crate::out::print(&egoradar_bench::summary_table(&rows))
         && !e.is::<crate::out::StdoutClosed>()
     {
         return Err(e);
@@ -297,8 +295,7 @@ fn compare(
     let tol = gate.tolerance()?;
     let (base_rows, base_meta) = super::gate::load_run(baseline)?;
     let (rows, meta) = super::gate::load_run(candidate)?;
-    egoradar_bench::compare::check_compatible(&baseline.display().to_string(), &base_meta, &meta)
-        .map_err(bad_input)?;
+    egoradar_bench::check_compatible(&baseline.display().to_string(), &base_meta, &meta)?;
     let limits = match &gate.limits {
         Some(p) => {
             let mut idents: Vec<(String, String, String, String)> = rows

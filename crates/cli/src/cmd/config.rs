@@ -1,6 +1,5 @@
 //! `egoradar config show FILE.cfg [--json]`: the derived figures of a TI `.cfg`.
 
-use crate::fail::bad_input;
 use clap::Subcommand;
 use egoradar_radar::RadarConfig;
 use std::path::PathBuf;
@@ -22,7 +21,7 @@ pub enum ConfigCmd {
 pub fn run(cmd: ConfigCmd) -> anyhow::Result<()> {
     match cmd {
         ConfigCmd::Show { file, json } => {
-            let cfg = RadarConfig::from_file(&file).map_err(bad_input)?;
+            let cfg = RadarConfig::from_file(&file)?;
             let figs = cfg.derived_figures();
             let mut text = String::new();
             if json {

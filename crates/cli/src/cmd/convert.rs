@@ -9,7 +9,7 @@
 use crate::fail::bad_input;
 use anyhow::Context;
 use clap::Args;
-use egoradar_radar::device::{BOARDS, Board};
+use egoradar_radar::{BOARDS, Board};
 use egoradar_radar::{
     BinLayout, FrameStats, OffsetBinaryCheck, PacketFrames, PacketInput, PacketSource, RadarConfig,
     RawFrame, ReassemblyOptions, offset_binary_to_twos_complement,
@@ -87,7 +87,7 @@ pub fn load_cfg(path: &Path, device: Option<&str>) -> anyhow::Result<RadarConfig
         })?),
         None => None,
     };
-    RadarConfig::from_file_for(path, board).map_err(bad_input)
+    Ok(RadarConfig::from_file_for(path, board)?)
 }
 
 /// Warn once when the first frame's words look offset binary.

@@ -13,11 +13,9 @@ use super::convert::{PacketArgs, load_cfg, open_frames, warn_offset_binary};
 use crate::fail::bad_input;
 use anyhow::Context;
 use clap::Args;
-use egoradar_bench::capture::{MAX_SIDECAR_BYTES, Staged};
-use egoradar_bench::record::RunRecorder;
-use egoradar_bench::truth_csv::{TruthRow, read_truth_csv};
+use egoradar_bench::{MAX_SIDECAR_BYTES, RunRecorder, StagedCapture, TruthRow, read_truth_csv};
 use egoradar_estimator::{FramePipeline, SpeedEstimator, make_estimator};
-use egoradar_radar::imu::read_imu_csv;
+use egoradar_radar::read_imu_csv;
 use egoradar_radar::{
     AdcFrame, BinLayout, BinReader, ImuSample, OffsetBinaryCheck, PacketFrames, RadarConfig,
     offset_binary_to_twos_complement,
@@ -83,7 +81,10 @@ pub struct EstimateArgs {
 /// malformed file is bad input.
 fn read_truth(path: &Path) -> anyhow::Result<BTreeMap<u64, TruthRow>> {
     let f = std::fs::File::open(path).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-    read_truth_csv(BufReader::new(f), &path.display().to_string()).map_err(bad_input)
+    Ok(read_truth_csv(
+        BufReader::new(f),
+        &path.display().to_string(),
+    )?)
 }
 
 fn method_list(spec: &str) -> anyhow::Result<Vec<&'static str>> {
@@ -245,26 +246,6 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
         None => Vec::new(),
     };
     let truth = side("truth.csv").map(|p| read_truth(&p)).transpose()?;
-    if packet_input.is_none() {
-        // An empty capture (a DCA1000 that recorded nothing) or a directory is refused up front:
-        // it has no frame to estimate. Devices and FIFOs are read as streams.
-        match std::fs::metadata(&bin) {
-            Ok(m) if m.is_dir() => {
-                return Err(bad_input(format!(
-                    "{}: byte offset 0: is a directory, not a .bin capture",
-                    bin.display()
-                )));
-            }
-            Ok(m) if m.is_file() && m.len() == 0 => {
-                return Err(bad_input(format!(
-                    "{}: byte offset 0: empty file: no frame to estimate ({} bytes per frame)",
-                    bin.display(),
-                    cfg.bytes_per_frame()
-                )));
-            }
-            _ => {}
-        }
-    }
     let mut frames = match &packet_input {
         Some(input) => Frames::Packets {
             frames: Box::new(open_frames(input, &cfg, 2)?),
@@ -292,10 +273,8 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     let ests: Vec<Box<dyn SpeedEstimator>> = methods
         .iter()
         .map(|m| match (*m, a.imu_start_velocity) {
-            ("imu", Some(v)) => {
-                Box::new(egoradar_estimator::methods::imu::ImuIntegration::with_known_start(v))
-                    as Box<dyn SpeedEstimator>
-            }
+            ("imu", Some(v)) => Box::new(egoradar_estimator::ImuIntegration::with_known_start(v))
+                as Box<dyn SpeedEstimator>,
             _ => make_estimator(m, a.seed).expect("names come from METHOD_NAMES"),
         })
         .collect();
@@ -325,14 +304,14 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
             let name =
                 name.ok_or_else(|| bad_input(format!("--out {}: no file name", p.display())))?;
             let dir = p.parent().filter(|d| !d.as_os_str().is_empty());
-            Some((Staged::new(dir.unwrap_or(Path::new("."))), name))
+            Some((StagedCapture::new(dir.unwrap_or(Path::new("."))), name))
         }
         None => None,
     };
     let mut out_w: Box<dyn Write> = match (&mut partial, &a.out) {
         // A failure names the file asked for, not its hidden temporary name.
         (Some((st, name)), Some(p)) => Box::new(st.create(name).map_err(|e| match e {
-            egoradar_bench::capture::CaptureError::Io { source, .. } => {
+            egoradar_bench::CaptureError::Io { source, .. } => {
                 anyhow::anyhow!("--out {}: {source}", p.display())
             }
             other => anyhow::Error::new(other),

@@ -5,11 +5,10 @@
 use crate::fail::bad_input;
 use anyhow::Context;
 use clap::Args;
-use egoradar_bench::compare::{self, Tolerance};
-use egoradar_bench::limits::{Known, Latencies, Limits, evaluate};
-use egoradar_bench::output::{RunMeta, standard_tables};
-use egoradar_bench::results::{ResultRow, SceneTag, read_csv};
-use egoradar_bench::verdict::{BaselineVerdict, Verdict};
+use egoradar_bench::{
+    BaselineVerdict, Known, Latencies, Limits, ResultRow, RowTruth, RunMeta, SceneTag, Tolerance,
+    Verdict, evaluate_limits, read_csv, standard_tables,
+};
 use std::path::{Path, PathBuf};
 
 /// `--limits`, `--junit` and the regression tolerance.
@@ -71,7 +70,14 @@ pub fn known(
                 label: l,
                 platform: p,
             };
-            ResultRow::without_estimate(tag, 0, 0.0, 0.0, [0.0; 3], 0.0, "", None)
+            ResultRow::pending(
+                tag,
+                0,
+                0.0,
+                RowTruth::from_velocity([0.0, 0.0, 0.0]),
+                "",
+                None,
+            )
         })
         .collect();
     let mut categories: Vec<String> = scenes.iter().map(|s| s.1.clone()).collect();
@@ -87,7 +93,7 @@ pub fn known(
 
 /// Parse the limits file, as bad input when it is wrong.
 pub fn load_limits(path: &Path, known: &Known) -> anyhow::Result<Limits> {
-    Limits::from_file(path, known).map_err(bad_input)
+    Ok(Limits::from_file(path, known)?)
 }
 
 /// A previous run's rows and metadata (`results.csv`, `run.json`).
@@ -115,14 +121,14 @@ pub fn verdict(
     let tables = standard_tables(rows, meta);
     Verdict {
         limits_file: limits.map(|l| l.file.clone()),
-        checks: limits.map_or_else(Vec::new, |l| evaluate(l, rows, &tables, latency)),
+        checks: limits.map_or_else(Vec::new, |l| evaluate_limits(l, rows, &tables, latency)),
         baseline: baseline.map(|(dir, base)| BaselineVerdict {
             dir: dir.to_string(),
             tolerance: tol,
-            confidence: compare::CONFIDENCE,
-            resamples: egoradar_bench::bootstrap::DEFAULT_RESAMPLES,
-            seed: compare::COMPARE_SEED,
-            comparisons: compare::compare(base, rows, &tables, tol),
+            confidence: egoradar_bench::COMPARE_CONFIDENCE,
+            resamples: egoradar_bench::DEFAULT_RESAMPLES,
+            seed: egoradar_bench::COMPARE_SEED,
+            comparisons: egoradar_bench::compare_runs(base, rows, &tables, tol),
         }),
     }
 }
@@ -145,7 +151,7 @@ pub fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
 /// an error naming the failures when the verdict fails.
 pub fn conclude(v: &Verdict, junit: Option<&Path>) -> anyhow::Result<()> {
     if let Some(p) = junit {
-        write_atomic(p, &egoradar_bench::junit::render(v))?;
+        write_atomic(p, &egoradar_bench::render_junit(v))?;
     }
     for l in v.stderr_lines() {
         eprintln!("egoradar: {l}");

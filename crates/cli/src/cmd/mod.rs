@@ -11,8 +11,7 @@ pub mod stress;
 pub mod sweep;
 pub mod view;
 
-use egoradar_estimator::FrontEndConfig;
-use egoradar_estimator::frontend::CfarKind;
+use egoradar_estimator::{CfarKind, FrontEndConfig};
 
 /// `--cfar`: the front end's detector, for every method alike.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]

@@ -52,7 +52,7 @@ pub fn run(cmd: SceneCmd) -> anyhow::Result<()> {
             }
             match bad.as_slice() {
                 [] => {}
-                [one] => return Err(bad_input(one)),
+                [one] => return Err(bad_input(one.as_str())),
                 _ => {
                     for e in &bad {
                         eprintln!("egoradar: {e}");

@@ -4,8 +4,7 @@
 use crate::fail::bad_input;
 use anyhow::Context;
 use clap::Args;
-use egoradar_bench::capture::{CaptureError, write_capture};
-use egoradar_bench::record::RunRecorder;
+use egoradar_bench::{RunRecorder, write_capture};
 use egoradar_estimator::{FrontEnd, FrontEndConfig};
 use egoradar_scene::Scene;
 use std::path::PathBuf;
@@ -31,25 +30,14 @@ pub struct SimulateArgs {
 
 /// Run `simulate`.
 pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
-    let scene = Scene::from_file(&a.scene).map_err(bad_input)?;
+    let scene = Scene::from_file(&a.scene)?;
     let seed = a.seed.unwrap_or(scene.spec.seed);
-    let world = scene.build_with_seed(seed).map_err(bad_input)?;
+    let world = scene.build_with_seed(seed)?;
     // The one scene validation (`scene check` runs it too): no frame, or a path past v_max.
-    scene.check_world(&world).map_err(bad_input)?;
-    let available = world.num_frames();
-    let frames = match a.frames {
-        Some(0) => return Err(bad_input("--frames: must be at least 1")),
-        Some(n) if n > available => {
-            return Err(bad_input(format!(
-                "--frames: {n} frames asked, but {} lasts {} frames ({} s)",
-                a.scene.display(),
-                available,
-                scene.spec.duration_s
-            )));
-        }
-        Some(n) => n,
-        None => available,
-    };
+    scene.check_world(&world)?;
+    let frames = scene
+        .frames_to_run(&world, a.frames)
+        .map_err(|e| bad_input(format!("--frames: {e}")))?;
     let bar = crate::progress::bar(frames, "simulate", "frames");
     let cfg = world.radar_config().clone();
     let mut recording = match &a.rerun {
@@ -72,10 +60,6 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
                 record_error = Some(e.to_string());
             }
         }
-    })
-    .map_err(|e| match e {
-        CaptureError::Unsupported(_) => bad_input(e),
-        other => anyhow::Error::new(other),
     })
     .with_context(|| format!("simulate {}", a.scene.display()))?;
     bar.finish_and_clear();

@@ -4,14 +4,14 @@
 
 use crate::fail::bad_input;
 use clap::Args;
-use egoradar_bench::external::{DEFAULT_TIMEOUT_S, ExternalOptions};
-use egoradar_bench::run::{Progress, RunOptions};
-use egoradar_bench::stress::{
-    FrameRule, default_range, parse_param, parse_until, probe_entry, probes_csv, run_probe, search,
-    summary,
+use egoradar_bench::SuiteEntry;
+use egoradar_bench::{EXTERNAL_DEFAULT_TIMEOUT_S, ExternalOptions};
+use egoradar_bench::{
+    FrameRule, default_range, parse_param, parse_until, probe_entry, probes_csv, run_probe,
+    stress_search, stress_summary,
 };
-use egoradar_bench::suite::SuiteEntry;
-use egoradar_bench::sweep::{SweepParam, snr_base};
+use egoradar_bench::{Progress, RunOptions};
+use egoradar_bench::{SweepParam, snr_base};
 use egoradar_estimator::METHOD_NAMES;
 use egoradar_scene::Scene;
 use std::path::PathBuf;
@@ -52,7 +52,7 @@ pub struct StressArgs {
     #[arg(long = "external", value_name = "NAME=COMMAND")]
     pub externals: Vec<String>,
     /// Seconds an external may run on one probe.
-    #[arg(long, value_name = "SECS", default_value_t = DEFAULT_TIMEOUT_S)]
+    #[arg(long, value_name = "SECS", default_value_t = EXTERNAL_DEFAULT_TIMEOUT_S)]
     pub external_timeout: f64,
     /// Worker threads (default: all cores).
     #[arg(long)]
@@ -87,8 +87,8 @@ fn parse_range(s: &str, param: SweepParam) -> anyhow::Result<(f64, f64)> {
 
 /// Run `stress`.
 pub fn run(a: StressArgs) -> anyhow::Result<()> {
-    let param = parse_param(&a.vary).map_err(bad_input)?;
-    let until = parse_until(&a.until).map_err(bad_input)?;
+    let param = parse_param(&a.vary)?;
+    let until = parse_until(&a.until)?;
     let mut range = default_range(param);
     if let Some(s) = &a.range {
         (range.lo, range.hi) = parse_range(s, param)?;
@@ -107,7 +107,7 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
             a.frames, a.max_frames
         )));
     }
-    let all_ext = ExternalOptions::parse(&a.externals, a.external_timeout).map_err(bad_input)?;
+    let all_ext = ExternalOptions::parse(&a.externals, a.external_timeout)?;
     let builtin = METHOD_NAMES.contains(&a.method.as_str());
     // Run only what the search needs: the one method.
     let ext = ExternalOptions {
@@ -126,9 +126,9 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
             METHOD_NAMES.join(", ")
         )));
     }
-    let scene = Scene::from_file(&a.scene).map_err(bad_input)?;
+    let scene = Scene::from_file(&a.scene)?;
     let seed = a.seed.unwrap_or(scene.spec.seed);
-    let snr = snr_base(&scene, seed, &a.scene.display().to_string()).map_err(bad_input)?;
+    let snr = snr_base(&scene, seed, &a.scene.display().to_string())?;
     if param == SweepParam::SnrDb && !snr.strongest_snr_db.is_finite() {
         return Err(bad_input(format!(
             "--vary snr_db: {} has no echo with a finite SNR at frame 0 (thermal noise off or no reflector in view)",
@@ -138,8 +138,8 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
     let template = SuiteEntry::from_file(&a.scene, scene.source_text().to_string());
     // Both ends must make valid scenes (e.g. a speed past the radar's v_max is bad input).
     for v in [range.lo, range.hi] {
-        let e = probe_entry(&template, param, v, snr).map_err(bad_input)?;
-        egoradar_bench::run::load(&e)
+        let e = probe_entry(&template, param, v, snr)?;
+        egoradar_bench::load_scene(&e)
             .map_err(|f| bad_input(format!("--range: at {}={v}: {}", param.name(), f.msg())))?;
     }
     let opts = RunOptions {
@@ -164,10 +164,10 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
     };
     let quiet = |_: Progress| {};
     let outcome = pool.install(|| {
-        search(range, &until, rule, seed, &mut |v, n| {
+        stress_search(range, &until, rule, seed, &mut |v, n| {
             let rows = run_probe(&template, param, snr, &a.method, &opts, &ext, v, n, &quiet)?;
             eprintln!("stress: {}={v}: {} frames", param.name(), rows.len());
-            Ok::<_, egoradar_bench::stress::StressError>(rows)
+            Ok::<_, egoradar_bench::StressError>(rows)
         })
     })?;
     std::fs::create_dir_all(&a.out).map_err(|e| anyhow::anyhow!("{}: {e}", a.out.display()))?;
@@ -190,9 +190,8 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
         &a.out.join("stress.json"),
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
-    let plots =
-        egoradar_bench::stress_plot::stress_plot(&a.out, param, &a.method, &until, &outcome)?;
-    print!("{}", summary(param, &a.method, &until, &outcome));
+    let plots = egoradar_bench::stress_plot(&a.out, param, &a.method, &until, &outcome)?;
+    print!("{}", stress_summary(param, &a.method, &until, &outcome));
     eprintln!(
         "stress: {} probes in {:.1} s → {} ({} files)",
         outcome.probes.len(),

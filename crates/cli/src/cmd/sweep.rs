@@ -4,9 +4,10 @@
 
 use crate::fail::bad_input;
 use clap::Args;
-use egoradar_bench::run::{Progress, RunOptions};
-use egoradar_bench::suite::SuiteEntry;
-use egoradar_bench::sweep::{SweepParam, parse_values, run_sweep, snr_base, write_sweep_outputs};
+use egoradar_bench::{
+    Progress, RunOptions, SuiteEntry, SweepParam, parse_values, run_sweep, snr_base,
+    write_sweep_outputs,
+};
 use egoradar_scene::Scene;
 use std::path::PathBuf;
 
@@ -55,7 +56,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         ("dynamic", &a.dynamic, SweepParam::Dynamic),
     ] {
         if let Some(s) = spec {
-            for v in parse_values(flag, s).map_err(bad_input)? {
+            for v in parse_values(flag, s)? {
                 points.push((param, v));
             }
         }
@@ -68,15 +69,15 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     if a.frames == 0 {
         return Err(bad_input("--frames: must be at least 1"));
     }
-    let scene = Scene::from_file(&a.template).map_err(bad_input)?;
+    let scene = Scene::from_file(&a.template)?;
     let text = scene.source_text().to_string();
     // The template's strongest per-sample SNR at frame 0, for the SNR sweep.
     let seed = a.seed.unwrap_or(scene.spec.seed);
-    let world = scene.build_with_seed(seed).map_err(bad_input)?;
+    let world = scene.build_with_seed(seed)?;
     // The one scene validation on the template (`scene check`'s); each point is checked again
     // when it runs, and a point that fails it is reported in the outputs.
-    scene.check_world(&world).map_err(bad_input)?;
-    let snr = snr_base(&scene, seed, &a.template.display().to_string()).map_err(bad_input)?;
+    scene.check_world(&world)?;
+    let snr = snr_base(&scene, seed, &a.template.display().to_string())?;
     if points.iter().any(|p| p.0 == SweepParam::SnrDb) && !snr.strongest_snr_db.is_finite() {
         return Err(bad_input(format!(
             "--snr-db: {} has no echo with a finite SNR at frame 0 (thermal noise off or no reflector in view)",
@@ -103,9 +104,9 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         })
     });
     bar.finish_and_clear();
-    let res = res.map_err(bad_input)?;
+    let res = res?;
     // Written under a staging name and moved into place when complete (no partial outputs).
-    let stage = egoradar_bench::staging::StagedDir::new(&a.out)?;
+    let stage = egoradar_bench::StagedDir::new(&a.out)?;
     let files = write_sweep_outputs(
         stage.path(),
         &res,

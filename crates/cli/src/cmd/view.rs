@@ -3,8 +3,7 @@
 
 use crate::fail::bad_input;
 use clap::Args;
-use egoradar_bench::run::{Progress, RunOptions, run_scene};
-use egoradar_bench::suite::{Origin, SuiteEntry};
+use egoradar_bench::{Origin, Progress, RunOptions, SuiteEntry, run_scene};
 use std::path::PathBuf;
 
 /// Arguments of `view`.
@@ -70,9 +69,9 @@ pub fn run(a: ViewArgs) -> anyhow::Result<()> {
     };
     // A bad scene is bad input: load it once up front for the exit code.
     // … and run the one scene validation (no frame, a path past v_max) on its world.
-    let scene = egoradar_bench::run::load(&entry).map_err(|e| bad_input(e.msg()))?;
+    let scene = egoradar_bench::load_scene(&entry).map_err(|e| e.cause)?;
     let seed = a.seed.unwrap_or(scene.spec.seed);
-    egoradar_bench::run::build_checked(&entry, &scene, seed).map_err(|e| bad_input(e.msg()))?;
+    egoradar_bench::build_checked(&entry, &scene, seed).map_err(|e| e.cause)?;
     let opts = RunOptions {
         methods,
         seed: a.seed,
@@ -88,7 +87,7 @@ pub fn run(a: ViewArgs) -> anyhow::Result<()> {
     });
     bar.finish_and_clear();
     let run = res.map_err(|e| anyhow::anyhow!(e.to_string()))?;
-    crate::out::print(&egoradar_bench::output::summary_table(&run.rows))?;
+    crate::out::print(&egoradar_bench::summary_table(&run.rows))?;
     crate::note!(
         "recorded {} frames to {} (open with `rerun {}`)",
         run.frames,

@@ -98,7 +98,7 @@ fn row_sums(z: &[Complex64], row: &[RowChannel], psi: f64) -> (Complex64, Comple
 
 /// ML azimuth (and elevation) from channel phasors `z` (indexed by virtual channel).
 /// Returns `None` when the azimuth row has fewer than 2 channels or `z` carries no power.
-pub fn estimate_angle(z: &[Complex64], layout: &ArrayLayout) -> Option<AngleEstimate> {
+pub(crate) fn estimate_angle(z: &[Complex64], layout: &ArrayLayout) -> Option<AngleEstimate> {
     let row = &layout.azimuth;
     if row.len() < 2 || row.iter().any(|c| c.v >= z.len()) {
         return None;

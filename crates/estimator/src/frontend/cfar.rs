@@ -65,7 +65,7 @@ impl Default for CfarParams {
 }
 
 /// Noise estimate from training cells: CA mean, or OS `rank_fraction` quantile (reorders `cells`).
-pub fn noise_estimate(kind: CfarKind, cells: &mut [f32]) -> f32 {
+pub(crate) fn noise_estimate(kind: CfarKind, cells: &mut [f32]) -> f32 {
     if cells.is_empty() {
         return 0.0;
     }
@@ -85,7 +85,7 @@ pub fn noise_estimate(kind: CfarKind, cells: &mut [f32]) -> f32 {
 /// Whether cell `(k, d)` of a `n_bins × n_dop` map (`map[k·n_dop + d]`) is a strict local
 /// maximum of its 8-neighbourhood (Doppler circular; ties broken toward the lower index).
 #[inline]
-pub fn is_local_max(map: &[f32], n_bins: usize, n_dop: usize, k: usize, d: usize) -> bool {
+pub(crate) fn is_local_max(map: &[f32], n_bins: usize, n_dop: usize, k: usize, d: usize) -> bool {
     let p = map[k * n_dop + d];
     for dk in -1i64..=1 {
         let kk = k as i64 + dk;
@@ -113,7 +113,7 @@ pub fn is_local_max(map: &[f32], n_bins: usize, n_dop: usize, k: usize, d: usize
 /// half the threshold over the bin's noise floor are not tested (saves the neighbourhood test
 /// on noise; a CFAR noise estimate below half the floor is a rare fluctuation).
 #[allow(clippy::too_many_arguments)]
-pub fn detect(
+pub(crate) fn detect(
     map: &[f32],
     n_bins: usize,
     n_dop: usize,

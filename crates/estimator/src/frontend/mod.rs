@@ -13,8 +13,9 @@ mod cfar;
 mod points;
 mod window;
 
-pub use angle::{AngleEstimate, ArrayLayout, RowChannel, estimate_angle};
-pub use cfar::{CfarKind, CfarParams, detect, is_local_max, noise_estimate};
+pub(crate) use angle::estimate_angle;
+pub use angle::{AngleEstimate, ArrayLayout, RowChannel};
+pub use cfar::{CfarKind, CfarParams};
 pub use points::Refined;
 pub use window::Window;
 
@@ -537,7 +538,7 @@ fn count_non_finite(x: &[Complex32]) -> usize {
 }
 
 /// Subtract the slow-time mean of every (channel, range bin) series (opt-in clutter removal).
-pub fn remove_static_clutter(cube: &mut [Complex32], n_loops: usize) {
+pub(crate) fn remove_static_clutter(cube: &mut [Complex32], n_loops: usize) {
     for series in cube.chunks_mut(n_loops) {
         let m = series.iter().fold(Complex32::new(0.0, 0.0), |a, &b| a + b) / n_loops as f32;
         series.iter_mut().for_each(|z| *z -= m);

@@ -23,7 +23,7 @@ use crate::segment::{SegmentParams, segment};
 
 /// How a Doppler baseline measures each point's radial velocity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DopplerKind {
+pub(crate) enum DopplerKind {
     /// Integer bin of the range–Doppler peak.
     Argmax,
     /// Quinn's second estimator on the beamformed series.
@@ -32,7 +32,7 @@ pub enum DopplerKind {
 
 /// `doppler-argmax` / `doppler-interp`.
 #[derive(Debug)]
-pub struct DopplerBaseline {
+pub(crate) struct DopplerBaseline {
     kind: DopplerKind,
     /// Segmentation parameters.
     pub segment: SegmentParams,
@@ -41,7 +41,7 @@ pub struct DopplerBaseline {
 
 impl DopplerBaseline {
     /// A baseline of this kind with default settings.
-    pub fn new(kind: DopplerKind) -> Self {
+    pub(crate) fn new(kind: DopplerKind) -> Self {
         DopplerBaseline {
             kind,
             segment: SegmentParams::default(),
@@ -52,7 +52,7 @@ impl DopplerBaseline {
 
 /// Quinn-2 radial velocity of a point (m/s): beamform at its angle, combine TDM slots, take the
 /// rectangular DFT bins around the cell's Doppler bin (moved to the local maximum).
-pub fn quinn_radial_velocity(p: &FrontEndProduct, pt: &Point) -> f64 {
+pub(crate) fn quinn_radial_velocity(p: &FrontEndProduct, pt: &Point) -> f64 {
     let l_n = p.n_loops();
     let mut samples = Vec::new();
     let (ux, uz) = (
@@ -83,7 +83,7 @@ pub fn quinn_radial_velocity(p: &FrontEndProduct, pt: &Point) -> f64 {
 
 /// RMSE of Quinn's second estimator over the CRB of one tone (rectangular window, fractional
 /// bin uniform): measured by `freq::tests::quinn2_efficiency` (Monte Carlo, N = 182).
-pub const QUINN_EFFICIENCY: f64 = 1.15;
+pub(crate) const QUINN_EFFICIENCY: f64 = 1.15;
 
 impl SpeedEstimator for DopplerBaseline {
     fn name(&self) -> &'static str {
@@ -144,4 +144,4 @@ impl SpeedEstimator for DopplerBaseline {
 }
 
 /// Elevation spread from which v_z is fitted (rad; 10°, as `phase-lsq` and `kellner`).
-pub const MIN_ELEVATION_SPREAD_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
+pub(crate) const MIN_ELEVATION_SPREAD_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;

@@ -42,7 +42,7 @@ use egoradar_radar::{ImuSample, RadarConfig};
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Standard gravity (m/s²), the default local gravity.
-pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+pub(crate) const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
 
 /// Slack of the alignment-window test (s): frame and sample times are sums of periods in f64,
 /// so the fixes of frames 0 and 5 of a 0.1 s frame period span 0.49999999999999994 s, not
@@ -246,7 +246,7 @@ fn vec3(a: [f64; 3]) -> Vector3<f64> {
 
 /// Start and end (s) of frame `index`'s active chirps: from the frame trigger to the end of
 /// its last chirp (`RadarConfig::frame_active_time_s`).
-pub fn frame_active_span_s(cfg: &RadarConfig, index: u64) -> (f64, f64) {
+pub(crate) fn frame_active_span_s(cfg: &RadarConfig, index: u64) -> (f64, f64) {
     let t0 = cfg.frame().trigger_delay_ms * 1e-3 + index as f64 * cfg.frame_period_s();
     (t0, t0 + cfg.frame_active_time_s())
 }
@@ -254,7 +254,7 @@ pub fn frame_active_span_s(cfg: &RadarConfig, index: u64) -> (f64, f64) {
 /// The IMU samples a capture holds once frame `index` is done: those up to the end of its
 /// last chirp (`imu` sorted by time). The bench, `estimate` and the Python package give
 /// estimators this window.
-pub fn imu_up_to_frame_end<'a>(
+pub(crate) fn imu_up_to_frame_end<'a>(
     cfg: &RadarConfig,
     index: u64,
     imu: &'a [egoradar_radar::ImuSample],
@@ -370,7 +370,7 @@ impl SpeedEstimator for ImuIntegration {
 /// the alignment window (at rest) and Δt the mean sample interval (m²/s²). Bias and attitude
 /// error are not in it — they make the drift this baseline shows — so it under-states the
 /// error as the integration goes on.
-pub fn random_walk_cov(imu: &[ImuSample], align_s: f64, t_s: f64) -> [[f64; 3]; 3] {
+pub(crate) fn random_walk_cov(imu: &[ImuSample], align_s: f64, t_s: f64) -> [[f64; 3]; 3] {
     let mut cov = [[0.0; 3]; 3];
     let Some(first) = imu.first() else { return cov };
     let win: Vec<&ImuSample> = imu

@@ -27,7 +27,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// REVE's parameters.
 #[derive(Debug, Clone, PartialEq)]
-pub struct KellnerParams {
+pub(crate) struct KellnerParams {
     /// Fewest valid points.
     pub min_points: usize,
     /// SNR gate (dB, detection SNR).
@@ -81,7 +81,7 @@ impl Default for KellnerParams {
 
 impl KellnerParams {
     /// RANSAC iterations `⌊ln(1 − p)/ln(1 − (1 − ε)^s)⌋` (37 with the defaults).
-    pub fn iterations(&self) -> usize {
+    pub(crate) fn iterations(&self) -> usize {
         let good = (1.0 - self.outlier_ratio).powi(self.sample_size as i32);
         ((1.0 - self.success_probability).ln() / (1.0 - good).ln())
             .floor()
@@ -91,7 +91,7 @@ impl KellnerParams {
 
 /// The Kellner/REVE estimator.
 #[derive(Debug)]
-pub struct Kellner {
+pub(crate) struct Kellner {
     /// Parameters.
     pub params: KellnerParams,
     seed: u64,
@@ -100,7 +100,7 @@ pub struct Kellner {
 
 impl Kellner {
     /// With REVE's defaults and a seed.
-    pub fn new(seed: u64) -> Self {
+    pub(crate) fn new(seed: u64) -> Self {
         Kellner {
             params: KellnerParams::default(),
             seed,
@@ -110,7 +110,7 @@ impl Kellner {
 }
 
 /// SplitMix64 finaliser, to mix the frame index into the seed.
-pub fn mix_seed(seed: u64, frame: u64) -> u64 {
+pub(crate) fn mix_seed(seed: u64, frame: u64) -> u64 {
     let mut z = seed ^ frame.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);

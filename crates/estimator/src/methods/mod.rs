@@ -1,17 +1,17 @@
 //! The speed estimators behind [`crate::SpeedEstimator`], and what they share.
 
-pub mod doppler;
-pub mod imu;
-pub mod kellner;
-pub mod phase_lsq;
-pub mod radartrack;
+pub(crate) mod doppler;
+pub(crate) mod imu;
+pub(crate) mod kellner;
+pub(crate) mod phase_lsq;
+pub(crate) mod radartrack;
 
 use crate::estimate::{FrameInput, NoEstimate};
 use crate::frontend::{FrontEnd, FrontEndConfig, FrontEndProduct};
 
 /// A method's own front end, used when the caller shares none.
 #[derive(Debug, Default)]
-pub struct FrontEndCache {
+pub(crate) struct FrontEndCache {
     settings: FrontEndConfig,
     fe: Option<FrontEnd>,
     product: Option<FrontEndProduct>,
@@ -19,7 +19,7 @@ pub struct FrontEndCache {
 
 impl FrontEndCache {
     /// A cache that will plan a front end with these settings on first use.
-    pub fn new(settings: FrontEndConfig) -> Self {
+    pub(crate) fn new(settings: FrontEndConfig) -> Self {
         FrontEndCache {
             settings,
             fe: None,
@@ -28,7 +28,7 @@ impl FrontEndCache {
     }
 
     /// The shared product of the input, or this cache's own run of the front end on it.
-    pub fn product<'b>(
+    pub(crate) fn product<'b>(
         &'b mut self,
         input: &FrameInput<'b>,
     ) -> Result<&'b FrontEndProduct, NoEstimate> {
@@ -51,12 +51,12 @@ impl FrontEndCache {
 }
 
 /// Unit vector of heading α in the radar frame's x–y plane: `(sin α, cos α, 0)`.
-pub fn heading_unit(alpha: f64) -> [f64; 3] {
+pub(crate) fn heading_unit(alpha: f64) -> [f64; 3] {
     [alpha.sin(), alpha.cos(), 0.0]
 }
 
 /// Unit direction of a point: `(sin θ cos φ, cos θ cos φ, sin φ)`.
-pub fn direction(az: f64, el: f64) -> [f64; 3] {
+pub(crate) fn direction(az: f64, el: f64) -> [f64; 3] {
     [az.sin() * el.cos(), az.cos() * el.cos(), el.sin()]
 }
 
@@ -64,7 +64,7 @@ pub fn direction(az: f64, el: f64) -> [f64; 3] {
 /// past v_max (effective λ). Under a known heading α the fit's speed along it is
 /// `s = v_x sin α + v_y cos α` (signed, resolved by [`resolve_signed`]); otherwise the speed is
 /// `|v|` and the heading `atan2(v_x, v_y)` (from boresight toward +x).
-pub fn speed_and_heading(
+pub(crate) fn speed_and_heading(
     v: [f64; 3],
     model: crate::crb::VelocityModel,
     timing: &crate::frontend::Timing,
@@ -85,7 +85,7 @@ pub fn speed_and_heading(
 /// Turn a signed speed `s` along heading `alpha` into (speed ≥ 0, heading). A negative `s`
 /// means motion along `alpha + π`; against a heading prior, more than one Doppler bin of it
 /// contradicts the prior (typically a folded Doppler) and is refused.
-pub fn resolve_signed(
+pub(crate) fn resolve_signed(
     s: f64,
     alpha: f64,
     prior: Option<f64>,

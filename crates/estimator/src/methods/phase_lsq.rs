@@ -34,7 +34,7 @@ use std::f64::consts::PI;
 
 /// phase-lsq parameters.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PhaseLsqParams {
+pub(crate) struct PhaseLsqParams {
     /// Segmentation.
     pub segment: SegmentParams,
     /// Huber threshold on normalised residuals.
@@ -70,7 +70,7 @@ impl Default for PhaseLsqParams {
 
 /// The phase-lsq estimator.
 #[derive(Debug)]
-pub struct PhaseLsq {
+pub(crate) struct PhaseLsq {
     /// Parameters.
     pub params: PhaseLsqParams,
     cache: FrontEndCache,
@@ -89,7 +89,7 @@ impl Default for PhaseLsq {
 
 /// One point's refined measurement.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PointMeasurement {
+pub(crate) struct PointMeasurement {
     /// Radial velocity at the angle's instant (m/s).
     pub radial_velocity_m_s: f64,
     /// Azimuth (rad).
@@ -106,7 +106,7 @@ pub struct PointMeasurement {
 
 impl PointMeasurement {
     /// As a fit input.
-    pub fn sigma(&self) -> PointSigma {
+    pub(crate) fn sigma(&self) -> PointSigma {
         PointSigma {
             direction: direction(self.azimuth_rad, self.elevation_rad),
             radial_velocity_m_s: self.radial_velocity_m_s,
@@ -118,7 +118,7 @@ impl PointMeasurement {
 }
 
 /// Refine one front-end point (steps 1–3 of the module docs).
-pub fn measure_point(
+pub(crate) fn measure_point(
     p: &FrontEndProduct,
     pt: &Point,
     angle_floor_rad: f64,
@@ -186,7 +186,7 @@ pub fn measure_point(
 
 /// Huber IRLS of `v_r,i = −û_i·v` with angle-noise weighting (module docs, steps 3–4), through
 /// [`crate::fit::fit_velocity`]. An empty or too small set is `NoEstimate::Underdetermined`.
-pub fn robust_velocity(
+pub(crate) fn robust_velocity(
     ms: &[PointMeasurement],
     model: VelocityModel,
     huber_k: f64,

@@ -43,7 +43,7 @@ use std::f64::consts::PI;
 
 /// RadarTrack parameters (paper defaults where the paper gives them).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RadarTrackParams {
+pub(crate) struct RadarTrackParams {
     /// Segmentation (k = 1).
     pub segment: SegmentParams,
     /// Bins on each side of a static point searched for phases (paper: 3).
@@ -71,7 +71,7 @@ impl Default for RadarTrackParams {
 
 /// The RadarTrack estimator.
 #[derive(Debug)]
-pub struct RadarTrack {
+pub(crate) struct RadarTrack {
     /// Parameters.
     pub params: RadarTrackParams,
     cache: FrontEndCache,
@@ -87,7 +87,7 @@ impl Default for RadarTrack {
 }
 
 /// Unwrap phases two-sided: `Φ_l = Φ_{l−1} + wrap(arg y_l − arg y_{l−1})`, wrap into (−π, π].
-pub fn unwrap_two_sided(y: &[Complex64], out: &mut Vec<f64>) {
+pub(crate) fn unwrap_two_sided(y: &[Complex64], out: &mut Vec<f64>) {
     out.clear();
     let mut prev = 0.0;
     for (i, z) in y.iter().enumerate() {
@@ -109,7 +109,7 @@ pub fn unwrap_two_sided(y: &[Complex64], out: &mut Vec<f64>) {
 
 /// Whether one phasor dominates the Doppler spectrum of bin `k`: returns the dominant signed
 /// Doppler bin if the strongest peak exceeds the next peak (outside ±2 bins) by `ratio_db`.
-pub fn dominant_doppler(p: &FrontEndProduct, k: usize, ratio_db: f64) -> Option<i32> {
+pub(crate) fn dominant_doppler(p: &FrontEndProduct, k: usize, ratio_db: f64) -> Option<i32> {
     let l_n = p.n_loops();
     let row = &p.rd_power[k * l_n..(k + 1) * l_n];
     let (d0, &p0) = row.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
@@ -315,7 +315,7 @@ impl SpeedEstimator for RadarTrack {
 /// σ of the KDE mode `mode` (bandwidth `h`) of `samples` (module docs, step 8): `tags[i]` is
 /// the (static point, loop) of sample i; `bins` lists (point, first, end, angle term per unit
 /// speed) of each bin's sample range.
-pub fn mode_sigma(
+pub(crate) fn mode_sigma(
     samples: &[f64],
     tags: &[(usize, usize)],
     bins: &[(usize, usize, usize, f64)],

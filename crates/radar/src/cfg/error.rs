@@ -141,7 +141,7 @@ impl CfgError {
 }
 
 /// Longest piece of the file's own text an error quotes (characters).
-pub const MAX_QUOTED_CHARS: usize = 80;
+pub(crate) const MAX_QUOTED_CHARS: usize = 80;
 
 /// `t` cut to [`MAX_QUOTED_CHARS`] characters (`…` marks a cut), control characters escaped.
 pub(crate) fn cut(t: &str) -> String {
