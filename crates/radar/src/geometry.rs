@@ -164,4 +164,24 @@ impl VirtualArray {
             elevation,
         }
     }
+
+    /// The array's phase centre, radar frame (m): the mean over the virtual channels of the
+    /// monostatic-equivalent positions `(p_tx + p_rx)/2`; the origin when there is no channel.
+    ///
+    /// Why it is the point whose velocity the radar measures: the round-trip path of channel
+    /// k to a far static point in direction û is `L_k = 2r − û·(p_tx + p_rx)`, so its rate is
+    /// `L̇_k = −û·(v(p_tx) + v(p_rx)) = −2û·v((p_tx + p_rx)/2)`, where `v(p) = v_0 + ω × p` is
+    /// the rigid body's velocity field (affine in p; rotation of û itself does not change a
+    /// static point's range). A Doppler or phase estimate that weighs the channels equally (a
+    /// beamformer, an FFT over the array, a mean phase) therefore measures
+    /// `mean_k v((p_tx + p_rx)/2) = v(c)`, the velocity of this centre — which differs from the
+    /// velocity of RX1 (the radar-frame origin) by `ω × c` when the radar rotates (IWR1843BOOST,
+    /// TX1+TX2+TX3 × 4 RX: c = (1.75d, 0, d/6), d = λ_77/2 ≈ 1.95 mm, so ≈ 3.4 mm·ω).
+    pub fn phase_centre_m(&self) -> Vector3<f64> {
+        if self.channels.is_empty() {
+            return Vector3::zeros();
+        }
+        let sum: Vector3<f64> = self.channels.iter().map(|c| c.position_m).sum();
+        sum / (2.0 * self.channels.len() as f64)
+    }
 }

@@ -50,7 +50,7 @@ pub(crate) fn simulate(w: &SimWorld, spec: &ImuSpec, seed: u64) -> Vec<ImuSample
     let mut out = Vec::with_capacity(n);
     for k in 0..n {
         let t = k as f64 * dt;
-        let s = w.radar_state(t);
+        let s = w.reference_state(t);
         let inv = s.rot.inverse();
         let f = inv * (s.acc + Vector3::new(0.0, 0.0, G_M_S2));
         let om = inv * s.omega;

@@ -11,7 +11,7 @@ use crate::load::Scene;
 use crate::objects::{Anchor, scatterer_kinematics};
 use crate::path::PathMotion;
 use crate::prop::PathSpec;
-use egoradar_radar::{ArrayGeometry, ImuSample, RadarConfig};
+use egoradar_radar::{ArrayGeometry, ImuSample, RadarConfig, VirtualArray};
 use nalgebra::{Isometry3, Vector3};
 use std::sync::OnceLock;
 
@@ -70,7 +70,10 @@ impl PlatformMotion {
     }
 }
 
-/// Ground truth of the radar's array reference point (RX1 = radar-frame origin) at one instant.
+/// Ground truth of the radar's array reference point at one instant: the virtual array's phase
+/// centre ([`SimWorld::reference_point_m`], a few mm from RX1, the radar-frame origin), the
+/// point whose velocity the radar's Doppler measures. `world_from_radar` is the radar frame's
+/// pose (origin RX1), so `position_m = world_from_radar · reference_point_m`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Truth {
     /// Time (s), capture clock.
@@ -96,7 +99,9 @@ pub struct Truth {
 }
 
 impl Truth {
-    pub(crate) fn from_state(t_s: f64, s: &BodyState) -> Truth {
+    /// Truth at `t_s` from the reference point's state `s` and the radar frame's pose (its
+    /// origin RX1; the axes are the same body's).
+    pub(crate) fn from_state(t_s: f64, s: &BodyState, world_from_radar: Isometry3<f64>) -> Truth {
         let inv = s.rot.inverse();
         let vr = inv * s.vel;
         Truth {
@@ -109,7 +114,7 @@ impl Truth {
             heading_rad: vr.x.atan2(vr.y),
             angular_velocity_world_rad_s: s.omega,
             angular_velocity_radar_rad_s: inv * s.omega,
-            world_from_radar: s.isometry(),
+            world_from_radar,
         }
     }
 }
@@ -238,6 +243,9 @@ pub struct SimWorld {
     pub(crate) geo: ArrayGeometry,
     pub(crate) platform: PlatformMotion,
     pub(crate) mount: BodyState,
+    /// The array reference point in the radar frame: the virtual array's phase centre
+    /// (`VirtualArray::phase_centre_m`), whose velocity every truth column and the IMU give.
+    pub(crate) reference_m: Vector3<f64>,
     pub(crate) objs: Objects,
     pub(crate) max_bounces: u8,
     pub(crate) occlusion: bool,
@@ -258,11 +266,14 @@ impl SimWorld {
     ) -> SimWorld {
         let cfg = scene.radar.clone();
         let num_frames = crate::limits::frames_in(scene.spec.duration_s, &cfg);
+        let geo = ArrayGeometry::iwr1843boost();
+        let reference_m = VirtualArray::new(&cfg, &geo).phase_centre_m();
         let mut w = SimWorld {
             cfg,
-            geo: ArrayGeometry::iwr1843boost(),
+            geo,
             platform,
             mount: BodyState::fixed(&mount),
+            reference_m,
             objs,
             max_bounces: scene.spec.multipath.max_bounces,
             occlusion: scene.spec.multipath.occlusion,
@@ -318,9 +329,23 @@ impl SimWorld {
         self.mount.isometry()
     }
 
+    /// State of the array reference point (the virtual array's phase centre, carried by the
+    /// radar body: `world_from_radar ∘ point(c)`, so its velocity is `v + ω × R·c`) at `t_s`.
+    pub(crate) fn reference_state(&self, t_s: f64) -> BodyState {
+        self.radar_state(t_s)
+            .compose(&BodyState::point(self.reference_m))
+    }
+
+    /// The array reference point in the radar frame (m): the virtual array's phase centre.
+    pub fn reference_point_m(&self) -> Vector3<f64> {
+        self.reference_m
+    }
+
     /// Truth of the radar's array reference point at `t_s`.
     pub fn truth_at(&self, t_s: f64) -> Truth {
-        Truth::from_state(t_s, &self.radar_state(t_s))
+        let radar = self.radar_state(t_s);
+        let reference = radar.compose(&BodyState::point(self.reference_m));
+        Truth::from_state(t_s, &reference, radar.isometry())
     }
 
     /// Time of a frame's truth: ramp start of chirp 0 of loop `n_loops/2` (s).

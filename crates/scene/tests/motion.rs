@@ -256,11 +256,56 @@ fn platform_pose_composed_with_the_mount_is_the_radar_pose() {
     // The handheld's platform is the stick at the hand: the radar sits 0.95 m away (the stick,
     // no extra mount offset here), and the hand's pivot moves differently from the tip.
     let w = scene(HANDHELD).build().unwrap();
-    let arm = |t: f64| w.world_from_platform_at(t).translation.vector - w.truth_at(t).position_m;
+    let arm = |t: f64| {
+        w.world_from_platform_at(t).translation.vector
+            - w.truth_at(t).world_from_radar.translation.vector
+    };
     assert!((arm(1.3).norm() - 0.95).abs() < 1e-9, "{}", arm(1.3).norm());
     assert!((arm(0.5) - arm(2.0)).norm() > 1e-3, "the stick swings");
     // The UGV's mount offset [0.2, -0.1, 0.3] m separates platform and radar by its length.
     let w = scene(UGV).build().unwrap();
-    let d = (w.world_from_platform_at(0.7).translation.vector - w.truth_at(0.7).position_m).norm();
+    let d = (w.world_from_platform_at(0.7).translation.vector
+        - w.truth_at(0.7).world_from_radar.translation.vector)
+        .norm();
     assert!((d - (0.2f64 * 0.2 + 0.1 * 0.1 + 0.3 * 0.3).sqrt()).abs() < 1e-12);
+}
+
+/// Truth is the motion of the virtual array's phase centre c (docs/PHYSICS.md §4): its position
+/// is `world_from_radar · c`, its velocity the derivative of that position, and it moves at RX1's
+/// velocity plus `ω × R·c` — measurably different on the swinging handheld.
+#[test]
+fn truth_is_the_motion_of_the_array_phase_centre() {
+    let w = scene(HANDHELD).build().unwrap();
+    let c = w.reference_point_m();
+    // IWR1843BOOST, TX1+TX2+TX3 × 4 RX: c = (1.75, 0, 1/6)·d, d = λ_77/2.
+    let d = egoradar_radar::element_spacing_m();
+    assert!(
+        (c - nalgebra::Vector3::new(1.75 * d, 0.0, d / 6.0)).norm() < 1e-12,
+        "{c:?}"
+    );
+    let mut largest_lever_m_s: f64 = 0.0;
+    for i in 0..20 {
+        let t = 0.2 + i as f64 * 0.11;
+        let tr = w.truth_at(t);
+        let p = tr.world_from_radar * nalgebra::Point3::from(c);
+        assert!((p.coords - tr.position_m).norm() < 1e-12);
+        let h = 1e-6;
+        let fd = (w.truth_at(t + h).position_m - w.truth_at(t - h).position_m) / (2.0 * h);
+        assert!((fd - tr.velocity_world_m_s).norm() < 1e-6, "t = {t}");
+        // RX1's velocity by finite differences of the radar origin.
+        let o = |t: f64| w.truth_at(t).world_from_radar.translation.vector;
+        let v_rx1 = (o(t + h) - o(t - h)) / (2.0 * h);
+        let lever = tr
+            .angular_velocity_world_rad_s
+            .cross(&(tr.world_from_radar.rotation * c));
+        assert!(
+            (tr.velocity_world_m_s - v_rx1 - lever).norm() < 1e-6,
+            "t = {t}"
+        );
+        largest_lever_m_s = largest_lever_m_s.max(lever.norm());
+    }
+    assert!(
+        largest_lever_m_s > 1e-4,
+        "the swing turns the radar: {largest_lever_m_s}"
+    );
 }
