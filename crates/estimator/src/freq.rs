@@ -48,6 +48,55 @@ pub fn quinn2(xm1: Complex64, x0: Complex64, xp1: Complex64) -> f64 {
     }
 }
 
+/// Divide a slow-time series by its smooth amplitude envelope, in place: the least-squares
+/// quadratic `â(n) = c₀ + c₁x + c₂x²` (x = 2n/(N−1) − 1) fitted to `|y_n|`, `y_n ← y_n·ā/â(n)`
+/// (ā the mean of â, so the scale is kept). Range migration moves a point across its range
+/// bin during a frame (v_r·L·T ≈ 0.5 bin at 0.5 m/s in the paper configuration), so the
+/// windowed range cell's amplitude changes along slow time; a DFT-ratio interpolator that
+/// assumes a constant-amplitude tone (Quinn-2) is then biased to first order in the envelope
+/// slope (a linear ±15 % ramp: up to 4·10⁻³ bin at N = 182,
+/// `tests::flattening_removes_the_envelope_bias`),
+/// while a tone with the envelope divided out is a pure tone again (phase untouched). The noise
+/// is scaled by ā/â(n): its mean variance grows by `mean(ā²/â²) ≈ 1 + 3·var(â)/ā²` (second
+/// order in the envelope's relative variation; +2 % at a linear ±15 % ramp).
+/// Returns `false`, leaving `y` unchanged, when the fit is not positive over the frame
+/// (noise-dominated series): there is no envelope to divide out.
+pub fn flatten_envelope(y: &mut [Complex64]) -> bool {
+    let n = y.len();
+    if n < 3 {
+        return false;
+    }
+    let x = |i: usize| 2.0 * i as f64 / (n - 1) as f64 - 1.0;
+    // Normal equations of the quadratic LS fit (3 × 3, symmetric).
+    let (mut s, mut b) = ([0.0f64; 5], [0.0f64; 3]);
+    for (i, v) in y.iter().enumerate() {
+        let (xi, a) = (x(i), v.norm());
+        let mut p = 1.0;
+        for sk in s.iter_mut() {
+            *sk += p;
+            p *= xi;
+        }
+        b[0] += a;
+        b[1] += a * xi;
+        b[2] += a * xi * xi;
+    }
+    let m = nalgebra::Matrix3::new(s[0], s[1], s[2], s[1], s[2], s[3], s[2], s[3], s[4]);
+    let Some(c) = m.try_inverse().map(|inv| inv * nalgebra::Vector3::from(b)) else {
+        return false;
+    };
+    let env: Vec<f64> = (0..n)
+        .map(|i| c[0] + c[1] * x(i) + c[2] * x(i) * x(i))
+        .collect();
+    let mean = env.iter().sum::<f64>() / n as f64;
+    if !(mean > 0.0) || env.iter().any(|e| !(*e > 0.1 * mean)) {
+        return false;
+    }
+    for (v, e) in y.iter_mut().zip(&env) {
+        *v *= mean / e;
+    }
+    true
+}
+
 /// Aboutanios–Mulgrew (2005) interpolation about integer bin `k` of an `N`-point series:
 /// `δ ← δ + ½·Re[(X(k+δ+½) + X(k+δ−½))/(X(k+δ+½) − X(k+δ−½))]`, `iterations` times.
 /// Returns the frequency `(k + δ)/N` in cycles/sample.
@@ -260,6 +309,42 @@ mod tests {
             (ratio - crate::methods::doppler::QUINN_EFFICIENCY).abs() < 0.06,
             "{ratio}"
         );
+    }
+
+    /// A tone with a linear ±15 % amplitude ramp (range migration): Quinn-2 is off by up to
+    /// 4·10⁻³ bin (first order in the slope); after `flatten_envelope` it is off by what it is
+    /// on the constant-amplitude tone (Quinn-2's own noiseless error, ≤ 4·10⁻⁵ bin), to 10⁻⁹.
+    #[test]
+    fn flattening_removes_the_envelope_bias() {
+        let n = 182;
+        let mut worst = (0.0f64, 0.0f64);
+        for i in 0..21 {
+            let delta = -0.5 + i as f64 / 20.0;
+            let k = 20i64;
+            let f = (k as f64 + delta) / n as f64;
+            let mut y: Vec<Complex64> = tone(n, f, 0.4)
+                .into_iter()
+                .enumerate()
+                .map(|(j, v)| v * (1.0 + 0.3 * (j as f64 / n as f64 - 0.5)))
+                .collect();
+            let est = |y: &[Complex64]| {
+                let mut kk = k;
+                let (a, b, c) = bins(y, kk);
+                if a.norm_sqr() > b.norm_sqr() && a.norm_sqr() >= c.norm_sqr() {
+                    kk -= 1;
+                } else if c.norm_sqr() > b.norm_sqr() {
+                    kk += 1;
+                }
+                let (a, b, c) = bins(y, kk);
+                kk as f64 + quinn2(a, b, c) - (k as f64 + delta)
+            };
+            let raw = est(&y);
+            assert!(flatten_envelope(&mut y));
+            let pure = est(&tone(n, f, 0.4));
+            worst = (worst.0.max(raw.abs()), worst.1.max((est(&y) - pure).abs()));
+        }
+        assert!(worst.0 > 2e-3, "{worst:?}");
+        assert!(worst.1 < 1e-9, "{worst:?}");
     }
 
     #[test]

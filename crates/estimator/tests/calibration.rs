@@ -153,19 +153,19 @@ fn run(cfg: &RadarConfig, mut make: impl FnMut(u64) -> (AdcFrame, [f64; 3])) -> 
 /// Acceptance lines this build misses, as measured here (label, method, criterion): the
 /// always-on tests assert every other line and print these; the `#[ignore]`d `*_full` tests
 /// assert them too (and fail): `cargo test -p egoradar-estimator --release --test calibration
-/// -- --ignored`. Measured (2σ coverage; RMSE/CRB): radartrack 85.5 % / 89.5 % at 10 / 20 dB
-/// clean and 88.5 % default (its σ, a sandwich of the KDE mode and the points' scatter, is
-/// ≈ 10–25 % low and the tails are heavier: p90 |err|/σ ≈ 2.1 against 1.64); kellner 98.5 % at
-/// 0 dB (its Birge-scaled sandwich σ over-covers slightly); doppler-interp at 20 dB, RMSE/CRB
-/// 2.07 and 84.5 % (Quinn-2 assumes a pure tone: the intra-frame drift of v_r leaves an error
-/// floor ≈ 0.06 mm/s its σ does not hold).
+/// -- --ignored`. Measured (2σ coverage): radartrack 85.5 % / 89.5 % at 10 / 20 dB clean and
+/// 88.5 % default (its σ, a sandwich of the KDE mode and the points' scatter, is ≈ 10–25 % low
+/// and the tails are heavier: p90 |err|/σ ≈ 2.1 against 1.64); kellner 98.5 % at 0 dB (its
+/// Birge-scaled sandwich σ over-covers slightly). Fixed: doppler-interp at 20 dB (was RMSE/CRB
+/// 2.07, 84.5 %: Quinn-2 ran on the range-migration amplitude envelope, a deterministic
+/// ±7·10⁻⁵ m/s error per point; now 1.45, 91.0 % with the envelope divided out). Every LS
+/// method carries a common +0.03 mm/s mean error at 20 dB (per point, v_r + û·v has mean
+/// −3.5·10⁻⁵ m/s at the true v, the azimuths a mean error of ≈ −1 mrad): not in any σ yet.
 const KNOWN_MISSES: &[(&str, &str, &str)] = &[
     ("clean 10 dB", "radartrack", "coverage"),
     ("clean 20 dB", "radartrack", "coverage"),
     ("default 10 dB", "radartrack", "coverage"),
     ("clean 0 dB", "kellner", "coverage"),
-    ("clean 20 dB", "doppler-interp", "ratio"),
-    ("clean 20 dB", "doppler-interp", "coverage"),
 ];
 
 fn check(label: &str, tallies: &[Tally], ratio_checks: bool, full: bool) -> Vec<String> {

@@ -1,6 +1,7 @@
 //! Doppler baselines on the shared point cloud: `doppler-argmax` (the paper's Doppler-FFT
 //! peak, with the correct bin width `λ_eff/(2·L·T)` and the cos correction) and
-//! `doppler-interp` (Quinn-2 sub-bin frequency of the beamformed slow-time series).
+//! `doppler-interp` (Quinn-2 sub-bin frequency of the beamformed slow-time series, its
+//! amplitude envelope divided out first: [`crate::freq::flatten_envelope`]).
 //!
 //! Both segment the cloud (shared [`crate::segment`]) and fit the velocity to the static
 //! points' radial velocities with the shared weighted least squares ([`crate::fit`]: 3-D when
@@ -17,7 +18,7 @@ use super::FrontEndCache;
 use crate::crb::{PointSigma, point_bound};
 use crate::estimate::{Diagnostics, Estimate, FrameInput, NoEstimate, SpeedEstimator};
 use crate::fit::{FitOptions, choose_model, fit_velocity};
-use crate::freq::{dtft, quinn2};
+use crate::freq::{dtft, flatten_envelope, quinn2};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, Point};
 use crate::segment::{SegmentParams, segment};
 
@@ -50,8 +51,12 @@ impl DopplerBaseline {
     }
 }
 
-/// Quinn-2 radial velocity of a point (m/s): beamform at its angle, combine TDM slots, take the
-/// rectangular DFT bins around the cell's Doppler bin (moved to the local maximum).
+/// Quinn-2 radial velocity of a point (m/s): beamform at its angle, combine TDM slots, divide
+/// out the series' smooth amplitude envelope (range migration: the point crosses ≈ ½ range bin
+/// per frame, and Quinn-2's DFT ratios assume a constant amplitude — before this step its
+/// error was a deterministic ±7·10⁻⁵ m/s pattern in the fractional bin, RMSE/CRB 2.07 at 20 dB
+/// in `tests/calibration.rs`), take the rectangular DFT bins around the cell's Doppler bin
+/// (moved to the local maximum).
 pub fn quinn_radial_velocity(p: &FrontEndProduct, pt: &Point) -> f64 {
     let l_n = p.n_loops();
     let mut samples = Vec::new();
@@ -60,7 +65,9 @@ pub fn quinn_radial_velocity(p: &FrontEndProduct, pt: &Point) -> f64 {
         pt.elevation_rad.sin(),
     );
     p.beamform_slots(pt.range_bin, ux, uz, &p.layout.all, &mut samples);
-    let y = p.combine_slots(&samples, pt.doppler_bin as f64 / l_n as f64);
+    let mut y = p.combine_slots(&samples, pt.doppler_bin as f64 / l_n as f64);
+    // Range migration modulates the amplitude; Quinn-2 assumes a constant one.
+    flatten_envelope(&mut y);
     let bin = |k: i64| dtft(&y, k as f64 / l_n as f64);
     let mut k = pt.doppler_bin as i64;
     for _ in 0..2 {
