@@ -14,8 +14,10 @@
 //!   (Wilson–Hilferty); σ_sys (default 1 mm/s) stands for model error the noise does not cover
 //!   (range migration, intra-frame geometry change), so a noiseless frame is not refused.
 //! - Covariance: `(HᵀWH)⁻¹` (weighted) or the sandwich `(HᵀH)⁻¹HᵀSH(HᵀH)⁻¹`, `S = diag(s_i²)`
-//!   (unweighted), scaled by the Birge ratio `max(1, χ²_s/dof)` with `χ²_s = Σ r_i²/s_i²`, so
-//!   residuals larger than the noise explains widen it (never narrow it).
+//!   (unweighted), scaled by the Birge ratio `max(1, χ²_s/E[χ²_s])` with `χ²_s = Σ r_i²/s_i²`
+//!   and `E[χ²_s] = tr(S⁻¹MSMᵀ)` its expectation under the noise model (M the residual-maker;
+//!   = dof for weighted LS, ≥ dof for unweighted LS with unequal s_i), so residuals larger than
+//!   the noise explains widen it (never narrow it).
 //! - A speed past λ_eff/(4T) is [`NoEstimate::Aliased`].
 
 use crate::crb::{PointSigma, VelocityModel};
@@ -35,7 +37,7 @@ pub struct FitOptions {
     pub false_alarm: f64,
     /// Model-error allowance added to every point's σ in the residual test (m/s).
     pub systematic_m_s: f64,
-    /// Scale the covariance by the Birge ratio `max(1, χ²/dof)`; off where the points' σ is
+    /// Scale the covariance by the Birge ratio `max(1, χ²/E[χ²])` (module docs); off where the points' σ is
     /// the exact error variance (argmax quantisation), which the residuals would count twice.
     pub birge: bool,
 }
@@ -62,7 +64,8 @@ pub struct VelocityFit {
     pub velocity_m_s: [f64; 3],
     /// Covariance of the model's unknowns (Birge-scaled).
     pub param_cov: DMatrix<f64>,
-    /// `χ²_s/dof` of the residuals against the effective σ (the Birge ratio before the max).
+    /// `χ²_s/dof` of the residuals against the effective σ (the Birge ratio before the max for
+    /// weighted LS; unweighted LS divides by `E[χ²_s] ≥ dof` instead, module docs).
     pub chi2_per_dof: f64,
     /// Degrees of freedom n − p.
     pub dof: usize,
@@ -248,8 +251,35 @@ pub fn fit_velocity(
         })
     }
     .ok_or_else(|| ill(cond, opts.max_cond))?;
+    // The Birge ratio is χ²_s over its expectation under the noise model S = diag(s_i²). With
+    // the residuals r = M·y, E[χ²_s] = Σ_i (M S Mᵀ)_ii/s_i² = tr(S⁻¹ M S Mᵀ): for weighted LS
+    // (M = I − H(HᵀWH)⁻¹HᵀW, W = S⁻¹) exactly n − p = dof; for unweighted LS (M = I −
+    // H(HᵀH)⁻¹Hᵀ, idempotent and symmetric) it is ≥ n − p, with equality only for equal s_i
+    // (tr(AᵀA) ≥ tr(A)²/rank A for A = S^{-½}MS^{½}), so dividing by dof there would read the
+    // unequal weights as excess scatter and widen a right σ.
+    let expected_chi2 = if opts.weighted {
+        dof as f64
+    } else {
+        hth.clone()
+            .try_inverse()
+            .map(|inv| {
+                let m = DMatrix::<f64>::identity(n, n) - &h * inv * h.transpose();
+                (0..n)
+                    .filter(|&i| s2[i] < f64::MAX)
+                    .map(|i| {
+                        (0..n)
+                            .filter(|&j| s2[j] < f64::MAX)
+                            .map(|j| m[(i, j)] * m[(i, j)] * s2[j])
+                            .sum::<f64>()
+                            / s2[i]
+                    })
+                    .sum::<f64>()
+            })
+            .filter(|e| e.is_finite() && *e > 0.0)
+            .unwrap_or(dof as f64)
+    };
     let birge = if opts.birge {
-        (chi2_s / dof as f64).max(1.0)
+        (chi2_s / expected_chi2).max(1.0)
     } else {
         1.0
     };

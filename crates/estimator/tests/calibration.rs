@@ -153,19 +153,27 @@ fn run(cfg: &RadarConfig, mut make: impl FnMut(u64) -> (AdcFrame, [f64; 3])) -> 
 /// Acceptance lines this build misses, as measured here (label, method, criterion): the
 /// always-on tests assert every other line and print these; the `#[ignore]`d `*_full` tests
 /// assert them too (and fail): `cargo test -p egoradar-estimator --release --test calibration
-/// -- --ignored`. Measured (2σ coverage): radartrack 85.5 % / 89.5 % at 10 / 20 dB clean and
-/// 88.5 % default (its σ, a sandwich of the KDE mode and the points' scatter, is ≈ 10–25 % low
-/// and the tails are heavier: p90 |err|/σ ≈ 2.1 against 1.64); kellner 98.5 % at 0 dB (its
-/// Birge-scaled sandwich σ over-covers slightly). Fixed: doppler-interp at 20 dB (was RMSE/CRB
-/// 2.07, 84.5 %: Quinn-2 ran on the range-migration amplitude envelope, a deterministic
-/// ±7·10⁻⁵ m/s error per point; now 1.45, 91.0 % with the envelope divided out). Every LS
-/// method carries a common +0.03 mm/s mean error at 20 dB (per point, v_r + û·v has mean
-/// −3.5·10⁻⁵ m/s at the true v, the azimuths a mean error of ≈ −1 mrad): not in any σ yet.
+/// -- --ignored`. Measured: radartrack 2σ coverage 85.5 % / 89.5 % at 10 / 20 dB clean and
+/// 88.5 % default (p90 |err|/σ ≈ 2.0–2.25 against 1.64). Its σ is the larger of the KDE mode's
+/// M-estimator sandwich and the points' scatter; per frame, rms(err/σ_sandwich) = 1.44 / 1.70 /
+/// 1.46 at clean 0 / 10 / 20 dB, so the sandwich itself is 30–40 % low. Not the lag-2
+/// cancellation of the central differences (2ΣΨ_lΨ_l+2 is −6 % of ΣΨ² at 20 dB: the
+/// redescending ψ with h ≈ 2.6 cm/s against a sample spread ≈ 10 cm/s breaks it); the
+/// remaining suspect is the first-order linearisation of a mode of a bumpy KDE (Σψ' and the
+/// chosen local maximum fluctuate). The scatter term cannot carry it: the point weights D_p/D
+/// are unequal (some negative), so its Satterthwaite dof is ≈ 2.5 (median; 1.3–3.7) and its
+/// z has t-like tails — a t-predictive correction ν/(ν − 2) is undefined in a quarter of the
+/// frames. Fixed in this build: doppler-interp at 20 dB (was RMSE/CRB 2.07, 84.5 %: Quinn-2
+/// ran on the range-migration amplitude envelope, a deterministic ±7·10⁻⁵ m/s error per point;
+/// now 1.45, 91.0 %) and kellner at 0 dB (was 98.5 %: its Birge ratio divided the unweighted
+/// χ² by dof instead of its expectation tr(S⁻¹MSMᵀ) ≥ dof; now 98.0 %). Every LS method
+/// carries a common +0.03 mm/s mean error at 20 dB (per point, v_r + û·v has mean
+/// −3.5·10⁻⁵ m/s at the true v, the azimuths a mean error of ≈ −1 mrad): in no σ yet, it puts
+/// kellner at 90.5 % and doppler-interp at 91.0 % there.
 const KNOWN_MISSES: &[(&str, &str, &str)] = &[
     ("clean 10 dB", "radartrack", "coverage"),
     ("clean 20 dB", "radartrack", "coverage"),
     ("default 10 dB", "radartrack", "coverage"),
-    ("clean 0 dB", "kellner", "coverage"),
 ];
 
 fn check(label: &str, tallies: &[Tally], ratio_checks: bool, full: bool) -> Vec<String> {

@@ -8,7 +8,7 @@
 //! iterations, then least squares on the best inlier set, rejected if `cond(HᵀH) ≥ 1e3`.
 //! REVE's covariance `eᵀe/(n − p)·(HᵀH)⁻¹` rests on n − p residuals (one, for 3 points in 2-D),
 //! so here it is the LS sandwich with each point's noise-floor bound, Birge-scaled by the
-//! residuals; the fit needs dof ≥ 1 and passes the residual test, and a speed past v_max is
+//! residuals (χ² over its expectation `tr(S⁻¹MSMᵀ)` for unweighted LS, `docs/CRB.md` eq. 6); the fit needs dof ≥ 1 and passes the residual test, and a speed past v_max is
 //! refused ([`crate::fit`]).
 //!
 //! Differences from REVE, stated: the RNG is seeded (Xoshiro256++ from the estimator's seed,
