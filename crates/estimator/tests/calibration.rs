@@ -153,28 +153,25 @@ fn run(cfg: &RadarConfig, mut make: impl FnMut(u64) -> (AdcFrame, [f64; 3])) -> 
 /// Acceptance lines this build misses, as measured here (label, method, criterion): the
 /// always-on tests assert every other line and print these; the `#[ignore]`d `*_full` tests
 /// assert them too (and fail): `cargo test -p egoradar-estimator --release --test calibration
-/// -- --ignored`. Measured: radartrack 2σ coverage 85.5 % / 89.5 % at 10 / 20 dB clean and
-/// 88.5 % default (p90 |err|/σ ≈ 2.0–2.25 against 1.64). Its σ is the larger of the KDE mode's
-/// M-estimator sandwich and the points' scatter; per frame, rms(err/σ_sandwich) = 1.44 / 1.70 /
-/// 1.46 at clean 0 / 10 / 20 dB, so the sandwich itself is 30–40 % low. Not the lag-2
-/// cancellation of the central differences (2ΣΨ_lΨ_l+2 is −6 % of ΣΨ² at 20 dB: the
-/// redescending ψ with h ≈ 2.6 cm/s against a sample spread ≈ 10 cm/s breaks it); the
-/// remaining suspect is the first-order linearisation of a mode of a bumpy KDE (Σψ' and the
-/// chosen local maximum fluctuate). The scatter term cannot carry it: the point weights D_p/D
-/// are unequal (some negative), so its Satterthwaite dof is ≈ 2.5 (median; 1.3–3.7) and its
-/// z has t-like tails — a t-predictive correction ν/(ν − 2) is undefined in a quarter of the
-/// frames. Fixed in this build: doppler-interp at 20 dB (was RMSE/CRB 2.07, 84.5 %: Quinn-2
-/// ran on the range-migration amplitude envelope, a deterministic ±7·10⁻⁵ m/s error per point;
-/// now 1.45, 91.0 %) and kellner at 0 dB (was 98.5 %: its Birge ratio divided the unweighted
-/// χ² by dof instead of its expectation tr(S⁻¹MSMᵀ) ≥ dof; now 98.0 %). Every LS method
-/// carries a common +0.03 mm/s mean error at 20 dB (per point, v_r + û·v has mean
-/// −3.5·10⁻⁵ m/s at the true v, the azimuths a mean error of ≈ −1 mrad): in no σ yet, it puts
-/// kellner at 90.5 % and doppler-interp at 91.0 % there.
-const KNOWN_MISSES: &[(&str, &str, &str)] = &[
-    ("clean 10 dB", "radartrack", "coverage"),
-    ("clean 20 dB", "radartrack", "coverage"),
-    ("default 10 dB", "radartrack", "coverage"),
-];
+/// -- --ignored`. Measured: radartrack 2σ coverage 99.0 % at clean 20 dB (median / p90
+/// |err|/σ 0.60 / 1.50 against 0.674 / 1.645: σ ≈ 10 % high over these 200 geometries). Not
+/// the σ's mean: on four fixed geometries the mode's frame-to-frame spread is 0.96–1.04 × the
+/// RMS σ at 20 dB (150 noise seeds each). The mode of a bumpy KDE is light-tailed (kurtosis
+/// ≈ 2.5 in a Gaussian simulation of these samples, where a right σ covers 96 %), and
+/// rms(err/σ) = 0.89 here is 2.5 standard errors from 1. Before this build radartrack missed
+/// 10 / 20 dB clean and 10 dB default from below (85.5 / 89.5 / 88.5 %): its sandwich used the
+/// observed KDE slope Σψ', whose noise equals its mean at Silverman's bandwidth and which is
+/// ≈ 1.5× its expectation at the chosen maximum (docs/CRB.md eqs. 7–9); now the expected slope
+/// with per-loop noise scales (93.5 / 95.0 / 99.0 % clean, 96.0 % default). Ruled out: the
+/// heading's error (the true heading as a prior changes neither RMSE nor coverage), the lag-2
+/// cancellation (−6 % of ΣΨ²), correlation beyond lag 2 (sample autocorrelation ≤ 0.003 at
+/// lags 3–6). Fixed earlier in this issue: doppler-interp at 20 dB (Quinn-2 on the
+/// range-migration envelope; RMSE/CRB 2.07 → 1.45, 84.5 → 91.0 %) and kellner at 0 dB (Birge
+/// ratio over tr(S⁻¹MSMᵀ); 98.5 → 98.0 %). Every LS method carries a common +0.03 mm/s mean
+/// error at 20 dB (per point, v_r + û·v has mean −3.5·10⁻⁵ m/s at the true v, the azimuths a
+/// mean error of ≈ −1 mrad): in no σ yet, it puts kellner at 90.5 % and doppler-interp at
+/// 91.0 % there.
+const KNOWN_MISSES: &[(&str, &str, &str)] = &[("clean 20 dB", "radartrack", "coverage")];
 
 fn check(label: &str, tallies: &[Tally], ratio_checks: bool, full: bool) -> Vec<String> {
     let mut bad = Vec::new();

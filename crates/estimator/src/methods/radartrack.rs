@@ -17,16 +17,21 @@
 //!    interpolated range when the bin is its mainlobe, the bin centre otherwise.
 //! 7. Aggregation: a true mode (Gaussian KDE, bandwidth by Silverman's rule on the samples,
 //!    floored at `min_bandwidth_m_s`) over points × chirps.
-//! 8. Uncertainty ([`mode_sigma`]): the mode solves `Σ ψ(s_i − m) = 0`, `ψ(r) = r·e^{−r²/2h²}`
-//!    (mean shift), so to first order `var(m) = Var(Σψ)/(Σψ')²` (M-estimator sandwich). Rate
-//!    samples of one bin two loops apart share one phase (central differences), and the bins of
-//!    one static point share its noise (the range window correlates adjacent bins), so
-//!    `Var(Σψ) = Σ_p Σ_l (Ψ_p,l² + 2Ψ_p,l·Ψ_p,l+2)`, `Ψ_p,l = Σ_{bins of p} ψ_l` (exact up to lag
-//!    2; nothing is shared further apart). Each point's angle error moves all its samples alike:
-//!    `δs = s·(ĥ·δû)/(ĥ·û)`, added per point at the direction-cosine bounds. From the residuals:
-//!    the scatter of the points' own modes, `P/(P−1)·Σ_p (D_p/D)²(m_p − m)²`; the larger of the
-//!    two is kept, and σ is never below the speed's CRB. The heading's own error (no prior) is
-//!    not propagated.
+//! 8. Uncertainty ([`mode_sigma`]; docs/CRB.md §5, eqs. 7–9): the mode solves `Σ ψ(s_i − m) = 0`,
+//!    `ψ(r) = r·e^{−r²/2h²}` (mean shift), so to first order `var(m) = Var(Σψ)/E[Σψ']²`
+//!    (M-estimator sandwich). Rate samples of one bin two loops apart share one phase (central
+//!    differences), and the bins of one static point share its noise (the range window
+//!    correlates adjacent bins), so `Var(Σψ) = Σ_p Σ_l (Ψ_p,l² + 2Ψ_p,l·Ψ_p,l+2)`,
+//!    `Ψ_p,l = Σ_{bins of p} ψ_l` (exact up to lag 2; nothing is shared further apart). The slope
+//!    is the *expected* one, `E[ψ'(s_i − m)] = (1 + σ_i²/h²)^{−3/2}` for `s_i ~ N(m, σ_i²)`,
+//!    σ_i from the bin's MAD and the loop's observed amplitude (phase variance σ²/(2|y_l|²)):
+//!    at Silverman's bandwidth `n·(h/σ)⁵ ≈ 0.6` whatever n, so the observed `Σψ'` is as noisy
+//!    as it is large, and the mode sits where it is high (≈ 1.5× its expectation, measured) —
+//!    with it the sandwich was 30–40 % low. Each point's angle error moves all its samples
+//!    alike: `δs = s·(ĥ·δû)/(ĥ·û)`, added per point at the direction-cosine bounds. σ is never
+//!    below the speed's CRB. The heading's own error (no prior) is not propagated: with the
+//!    true heading as a prior the RMSE and the coverage do not change (clean 10 dB: 16.9 vs
+//!    17.1 mm/s, 85.5 % both, before this σ).
 
 use super::{FrontEndCache, direction, heading_unit};
 use crate::crb::direction_cosine_crb;
@@ -165,6 +170,7 @@ impl SpeedEstimator for RadarTrack {
         let mut samples: Vec<f64> = Vec::new();
         // (static point, loop) of every sample, and per bin (point, first sample, angle term).
         let mut tags: Vec<(usize, usize)> = Vec::new();
+        let mut scales: Vec<f64> = Vec::new();
         let mut bin_terms: Vec<(usize, usize, usize, f64)> = Vec::new();
         let mut diag = Diagnostics {
             labels: seg.labels.clone(),
@@ -235,13 +241,19 @@ impl SpeedEstimator for RadarTrack {
                 continue;
             }
             let kk = r0 * cosv;
-            // 5–6. One root per loop.
+            // 5–6. One root per loop, with its relative noise scale (step 8): given the
+            // observed y_l, the phase of loop l has variance σ²/(2|y_l|²) (observed
+            // information), so the rate from loops a, b has a standard deviation
+            // ∝ √(1/|y_a|² + 1/|y_b|²)/(b − a).
             let before = samples.len();
             for (l, &rate_l) in rate.iter().enumerate().take(l_n) {
                 let t = p.timing.centred_time_s(l, 0) - t_ref;
                 if let Some(v) = speed_from_sample(t, kk, r0, c_phase * rate_l) {
+                    let (a, b) = (l.saturating_sub(1), (l + 1).min(l_n - 1));
+                    let w = (1.0 / y[a].norm_sqr() + 1.0 / y[b].norm_sqr()).sqrt() / (b - a) as f64;
                     samples.push(v);
                     tags.push((pi, l));
+                    scales.push(w);
                 }
             }
             if samples.len() > before {
@@ -288,7 +300,7 @@ impl SpeedEstimator for RadarTrack {
             crate::crb::speed_crb_m_s(&pts, v, crate::crb::VelocityModel::KnownHeading(alpha))
                 .unwrap_or(0.0)
         };
-        let sigma = mode_sigma(&samples, &tags, &bin_terms, mode, h).max(crb);
+        let sigma = mode_sigma(&samples, &tags, &scales, &bin_terms, mode, h).max(crb);
         let u = heading_unit(alpha);
         let mut cov = [[0.0; 3]; 3];
         for i in 0..2 {
@@ -312,12 +324,14 @@ impl SpeedEstimator for RadarTrack {
     }
 }
 
-/// σ of the KDE mode `mode` (bandwidth `h`) of `samples` (module docs, step 8): `tags[i]` is
-/// the (static point, loop) of sample i; `bins` lists (point, first, end, angle term per unit
-/// speed) of each bin's sample range.
+/// σ of the KDE mode `mode` (bandwidth `h`) of `samples` (module docs, step 8; docs/CRB.md §5,
+/// eqs. 7–9): `tags[i]` is the (static point, loop) of sample i, `scales[i]` its relative noise
+/// scale (any unit, compared within a bin only); `bins` lists (point, first, end, angle term
+/// per unit speed) of each bin's sample range. Returns m/s.
 pub fn mode_sigma(
     samples: &[f64],
     tags: &[(usize, usize)],
+    scales: &[f64],
     bins: &[(usize, usize, usize, f64)],
     mode: f64,
     h: f64,
@@ -326,8 +340,25 @@ pub fn mode_sigma(
         return 0.0;
     }
     let psi = |r: f64| r * (-0.5 * (r / h).powi(2)).exp();
-    let dpsi = |r: f64| (1.0 - (r / h).powi(2)) * (-0.5 * (r / h).powi(2)).exp();
-    let d: f64 = samples.iter().map(|s| dpsi(s - mode)).sum();
+    // Expected slope of Σψ per sample, E[ψ'(s_i − m)] = (1 + σ_i²/h²)^(−3/2) for s_i ~
+    // N(m, σ_i²) (eq. 8), σ_i = σ_b·scales[i] with σ_b the MAD scale of the bin's standardised
+    // residuals (s_i − m)/scales[i]. Not the observed Σψ'(s_i − m): at Silverman's bandwidth
+    // its noise is as large as its mean, and the mode sits where it is high (eq. 9).
+    let mut e = vec![0.0; samples.len()];
+    for &(_, a, b, _) in bins {
+        let ok = |i: &usize| scales[*i].is_finite() && scales[*i] > 0.0;
+        let z: Vec<f64> = (a..b)
+            .filter(ok)
+            .map(|i| (samples[i] - mode) / scales[i])
+            .collect();
+        let Some(sb) = crate::stats::mad_sigma(&z, 0.0) else {
+            continue;
+        };
+        for i in (a..b).filter(ok) {
+            e[i] = (1.0 + (sb * scales[i] / h).powi(2)).powf(-1.5);
+        }
+    }
+    let d: f64 = e.iter().sum();
     if !(d > 0.0) {
         return 0.0;
     }
@@ -346,29 +377,10 @@ pub fn mode_sigma(
     // Angle terms: the bins of one point move together, weighted by their share of Σψ'.
     let mut per_point: std::collections::BTreeMap<usize, f64> = Default::default();
     for &(pt, a, b, term) in bins {
-        let db: f64 = samples[a..b].iter().map(|s| dpsi(s - mode)).sum();
+        let db: f64 = e[a..b].iter().sum();
         *per_point.entry(pt).or_default() += db * mode.abs() * term;
     }
     let ang: f64 = per_point.values().map(|x| x * x).sum();
     let var = (num.max(0.0) + ang) / (d * d);
-    // From the residuals: m ≈ Σ_p (D_p/D)·m_p over the points' own modes m_p (D_p = Σψ' of
-    // point p), so `var(m) ≈ P/(P − 1)·Σ_p (D_p/D)²(m_p − m)²`; the larger of the two is kept
-    // (the sandwich misses what the points disagree on beyond their noise).
-    let mut groups: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
-    for (s, &(pt, _)) in samples.iter().zip(tags) {
-        groups.entry(pt).or_default().push(*s);
-    }
-    let mut between = 0.0;
-    if groups.len() >= 2 {
-        let np = groups.len() as f64;
-        for g in groups.values() {
-            let dp: f64 = g.iter().map(|s| dpsi(s - mode)).sum();
-            if let Some(mp) = crate::stats::kde_mode(g, None, h) {
-                between += (dp / d).powi(2) * (mp - mode).powi(2);
-            }
-        }
-        between *= np / (np - 1.0);
-    }
-    let var = var.max(between);
     if var.is_finite() { var.sqrt() } else { 0.0 }
 }
