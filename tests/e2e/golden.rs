@@ -197,15 +197,15 @@ fn a_two_frame_capture_is_byte_for_byte_the_golden_one() {
             ),
             (
                 "truth.csv",
-                "3b09025f3345d8cbdfabc720ea6a6baf25d2eaf6146308781786b0b8039f85e6",
+                "49977fcb99a39f7b6d547f27e20eb0dfc78ed8a9e99937a3cfafb106a00156d9",
             ),
             (
                 "truth_chirps.csv",
-                "7b2be9df2603f3a21bc86fbcceb5386033e72d61d5402dbd4b33249d8620bf2a",
+                "f744f7601295a7e0b1d70392d566f5c6ae456fdb1964e83034223b0107e8de55",
             ),
             (
                 "imu.csv",
-                "984782fb1a5dd0ffd7b4838314699b2dcc0ce90cae2e0bfacacb71d0ae15062b",
+                "1ed497dad4f69789a626cd55504729bcd8183dbe3f071a272c7c12be038d5ae3",
             ),
         ],
     );
@@ -260,15 +260,15 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "334ef9c03fb1a40babf26f4eb4168360647626a0672f6aa54aa2ffa1876af5e1",
+                "663944163e17e2288f3bc35959029b3fca6de4642ce0fd8001d2be72d01d785e",
             ),
             (
                 "results.json",
-                "5da0216bcd4da345ad26ace0b6c96e168c7365f2ab01b3f8f966b9cdd2733097",
+                "cc5e02f3f80ea8360945dd044a8d8b008b01a2fd5cc579229124fe8c012569a9",
             ),
             (
                 "report.md",
-                "94a0e5ed6b45dd62ba1e3d93421c338e0bb9cae6393798f90d7e201378a0a8b4",
+                "b28f368bf486bd7c1076810ee417adabefed811198c6e1d2190e4ff2fee8079a",
             ),
             (
                 "run.json",

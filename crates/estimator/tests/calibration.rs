@@ -152,20 +152,25 @@ fn run(cfg: &RadarConfig, mut make: impl FnMut(u64) -> (AdcFrame, [f64; 3])) -> 
 /// Acceptance lines this build misses, as measured here (label, method, criterion): the
 /// always-on tests assert every other line and print these; the `#[ignore]`d `*_full` tests
 /// assert them too (and fail): `cargo test -p egoradar-estimator --release --test calibration
-/// -- --ignored`. Measured (2σ coverage; RMSE/CRB): radartrack 85.5 % / 89.5 % at 10 / 20 dB
-/// clean and 88.5 % default (its σ, a sandwich of the KDE mode and the points' scatter, is
-/// ≈ 10–25 % low and the tails are heavier: p90 |err|/σ ≈ 2.1 against 1.64); kellner 98.5 % at
-/// 0 dB (its Birge-scaled sandwich σ over-covers slightly); doppler-interp at 20 dB, RMSE/CRB
-/// 2.07 and 84.5 % (Quinn-2 assumes a pure tone: the intra-frame drift of v_r leaves an error
-/// floor ≈ 0.06 mm/s its σ does not hold).
-const KNOWN_MISSES: &[(&str, &str, &str)] = &[
-    ("clean 10 dB", "radartrack", "coverage"),
-    ("clean 20 dB", "radartrack", "coverage"),
-    ("default 10 dB", "radartrack", "coverage"),
-    ("clean 0 dB", "kellner", "coverage"),
-    ("clean 20 dB", "doppler-interp", "ratio"),
-    ("clean 20 dB", "doppler-interp", "coverage"),
-];
+/// -- --ignored`. Measured: radartrack 2σ coverage 99.0 % at clean 20 dB (median / p90
+/// |err|/σ 0.60 / 1.50 against 0.674 / 1.645: σ ≈ 10 % high over these 200 geometries). Not
+/// the σ's mean: on four fixed geometries the mode's frame-to-frame spread is 0.96–1.04 × the
+/// RMS σ at 20 dB (150 noise seeds each). The mode of a bumpy KDE is light-tailed (kurtosis
+/// ≈ 2.5 in a Gaussian simulation of these samples, where a right σ covers 96 %), and
+/// rms(err/σ) = 0.89 here is 2.5 standard errors from 1. Before this build radartrack missed
+/// 10 / 20 dB clean and 10 dB default from below (85.5 / 89.5 / 88.5 %): its sandwich used the
+/// observed KDE slope Σψ', whose noise equals its mean at Silverman's bandwidth and which is
+/// ≈ 1.5× its expectation at the chosen maximum (docs/CRB.md eqs. 7–9); now the expected slope
+/// with per-loop noise scales (93.5 / 95.0 / 99.0 % clean, 96.0 % default). Ruled out: the
+/// heading's error (the true heading as a prior changes neither RMSE nor coverage), the lag-2
+/// cancellation (−6 % of ΣΨ²), correlation beyond lag 2 (sample autocorrelation ≤ 0.003 at
+/// lags 3–6). Fixed earlier in this issue: doppler-interp at 20 dB (Quinn-2 on the
+/// range-migration envelope; RMSE/CRB 2.07 → 1.45, 84.5 → 91.0 %) and kellner at 0 dB (Birge
+/// ratio over tr(S⁻¹MSMᵀ); 98.5 → 98.0 %). Every LS method carries a common +0.03 mm/s mean
+/// error at 20 dB (per point, v_r + û·v has mean −3.5·10⁻⁵ m/s at the true v, the azimuths a
+/// mean error of ≈ −1 mrad): in no σ yet, it puts kellner at 90.5 % and doppler-interp at
+/// 91.0 % there.
+const KNOWN_MISSES: &[(&str, &str, &str)] = &[("clean 20 dB", "radartrack", "coverage")];
 
 fn check(label: &str, tallies: &[Tally], ratio_checks: bool, full: bool) -> Vec<String> {
     let mut bad = Vec::new();

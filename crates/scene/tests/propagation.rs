@@ -275,7 +275,8 @@ speed_m_s = 0.4
 
 /// Golden digest of a small analytic scene (UGV with suspension jitter, corner, wall grid and
 /// its multipath, a robot car on waypoints, the IMU). A change here means the simulated
-/// geometry changed: update only with a reason.
+/// geometry changed: update only with a reason. Last: truth and IMU moved from RX1 to the
+/// virtual array's phase centre (CHANGELOG, stop 12); the echoes did not change.
 #[test]
 fn golden_digest_of_a_small_scene() {
     let w = scene(GOLDEN).build().unwrap();
@@ -283,7 +284,7 @@ fn golden_digest_of_a_small_scene() {
     assert_eq!(d, GOLDEN_DIGEST, "digest {d:#018x}");
 }
 
-const GOLDEN_DIGEST: u64 = 0x3bd1_82b3_2feb_3894;
+const GOLDEN_DIGEST: u64 = 0x9fdc_d801_0e01_7f73;
 
 #[test]
 fn the_world_is_sync_and_send() {
@@ -334,7 +335,8 @@ fn rays_are_the_echo_paths_with_mirror_law_bounce_points() {
         assert_eq!((r.scatterer_id, r.bounces), (x.scatterer_id, x.bounces));
         assert_eq!(r.tx.bounces + r.rx.bounces, r.bounces);
     }
-    let a = w.truth_at(t).position_m;
+    // The radar frame's origin (RX1); truth's position is the array's phase centre, beside it.
+    let a = w.truth_at(t).world_from_radar.translation.vector;
     assert!(close(&a, &Vector3::new(0.0, 0.0, 0.25)));
     let q = Vector3::new(0.4, 3.0, 0.25);
     let los = rays.iter().find(|r| r.bounces == 0).unwrap();
