@@ -22,7 +22,7 @@ fn main() {
     println!("cargo::rerun-if-changed={}", root.join("paper").display());
     println!("cargo::rerun-if-changed={}", root.join("radar").display());
     let mut out = String::from("/// Embedded default suite: (file name, TOML text).\n");
-    out.push_str("pub static EMBEDDED_SCENES: &[(&str, &str)] = &[\n");
+    out.push_str("pub(crate) static EMBEDDED_SCENES: &[(&str, &str)] = &[\n");
     for p in list(&root.join("paper"), "toml") {
         println!("cargo::rerun-if-changed={}", p.display());
         let name = p.file_name().unwrap().to_string_lossy().to_string();
@@ -33,7 +33,7 @@ fn main() {
         );
     }
     out.push_str("];\n/// Embedded radar configurations: (path relative to scenes/, text).\n");
-    out.push_str("pub static EMBEDDED_CFGS: &[(&str, &str)] = &[\n");
+    out.push_str("pub(crate) static EMBEDDED_CFGS: &[(&str, &str)] = &[\n");
     for p in list(&root.join("radar"), "cfg") {
         println!("cargo::rerun-if-changed={}", p.display());
         let name = format!("radar/{}", p.file_name().unwrap().to_string_lossy());

@@ -93,7 +93,7 @@ pub(crate) fn fnv1a64(parts: &[&[u8]]) -> u64 {
 /// Files of one folder written under temporary names (`.NAME.partial`), renamed into place by
 /// [`Staged::commit`] and removed when dropped uncommitted: an interrupted writer leaves no
 /// file that looks complete.
-/// Every staged file is also registered with [`crate::cleanup`], so an interruption (SIGINT,
+/// Every staged file is also registered with the interrupt cleanup (`cleanup.rs`), so an interruption (SIGINT,
 /// SIGTERM) removes it too.
 pub struct Staged {
     dir: PathBuf,

@@ -348,7 +348,7 @@ pub(crate) fn write_csv<W: Write>(
     })
 }
 
-/// Read rows from CSV written by [`write_csv`].
+/// Read rows from CSV written by `write_csv` (the bench's results writer).
 pub fn read_csv<R: Read>(r: R, path: &str) -> Result<Vec<ResultRow>, ResultsError> {
     let mut rd = csv::Reader::from_reader(r);
     rd.deserialize()

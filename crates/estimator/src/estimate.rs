@@ -225,7 +225,7 @@ pub enum NoEstimate {
         needed: usize,
     },
     /// The fitted velocity moves the static points' azimuths unlike the previous frame shows
-    /// (a mover in the static set, or a fake exact fit; [`crate::tangential`]).
+    /// (a mover in the static set, or a fake exact fit; `crate::tangential`).
     #[error(
         "azimuth drift contradicts the fit: static points' residuals spread {spread_deg:.2}° > {gate_deg:.2}°"
     )]
@@ -252,7 +252,7 @@ pub enum NoEstimate {
         /// Signed speed along the prior (m/s).
         speed_m_s: f64,
     },
-    /// The points' directions do not determine the velocity (message: [`ill_conditioned`]).
+    /// The points' directions do not determine the velocity (message: `ill_conditioned`).
     #[error("{}", ill_conditioned(*.cond, *.limit))]
     IllConditioned {
         /// Condition number of the normal matrix.

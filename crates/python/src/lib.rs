@@ -1,12 +1,12 @@
 //! `egoradar._native`: the extension module behind `import egoradar` (python/egoradar).
 //!
-//! It exposes the library, not the CLI: a cfg's derived figures ([`cfg::PyRadarConfig`]),
-//! scenes and their simulation into NumPy arrays ([`scene`]), the DCA1000 `.bin` reader and
-//! writer ([`io`]), the estimators ([`estimate`]) and the bench with Python callables as
+//! It exposes the library, not the CLI: a cfg's derived figures (`cfg::PyRadarConfig`),
+//! scenes and their simulation into NumPy arrays (`scene`), the DCA1000 `.bin` reader and
+//! writer (`io`), the estimators (`estimate`) and the bench with Python callables as
 //! in-process methods ([`bench`]). Every call that synthesises or estimates releases the GIL and
 //! runs on a rayon pool of the size asked for; every failure is a Python exception carrying the
 //! CLI's own one-line message (file, line or byte offset, field).
-#![warn(unreachable_pub, unnameable_types)]
+#![warn(unreachable_pub)]
 
 use pyo3::prelude::*;
 

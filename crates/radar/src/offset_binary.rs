@@ -42,7 +42,7 @@ impl OffsetBinaryCheck {
     }
 
     /// Whether the words look offset binary: read as two's complement they average more than
-    /// an eighth of full scale, and read as offset binary at least [`RATIO`] times less.
+    /// an eighth of full scale, and read as offset binary at least `RATIO` times less.
     pub fn looks_offset_binary(&self, bits: AdcBits) -> bool {
         let half = (1u64 << (bits.bits() - 1)) as f64;
         self.words > 0

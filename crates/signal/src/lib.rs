@@ -12,11 +12,11 @@
 //!   add coherently. With this sign convention the tone of a target sits at the **positive**
 //!   frequency `S·τ` of the complex spectrum, as in a complex1x capture.
 //! - **Amplitude** `A` (counts) from the bistatic radar equation and a documented receiver chain
-//!   ([`chain`]); thermal noise `k·T0·NF·fs` in the same units.
-//! - **Impairments** ([`SignalSettings`]): thermal noise, LO phase noise ([`phase_noise`]),
-//!   IF high-pass ([`hpf`]), IQ imbalance, DC offset, ADC rounding and clipping — each seeded
-//!   ([`rng`]) and switchable.
-//! - **Speed**: a phasor-recurrence kernel ([`fast`], the "exact" path) checked against a direct
+//!   (`chain`); thermal noise `k·T0·NF·fs` in the same units.
+//! - **Impairments** ([`SignalSettings`]): thermal noise, LO phase noise (`phase_noise`),
+//!   IF high-pass (`hpf`), IQ imbalance, DC offset, ADC rounding and clipping — each seeded
+//!   (`rng`) and switchable.
+//! - **Speed**: a phasor-recurrence kernel (`fast`, the "exact" path) checked against a direct
 //!   f64 evaluation (`Synthesizer::synthesize_frame_reference`); for many echoes a gridded
 //!   non-uniform FFT per (chirp, RX) with bounded expansions of the per-sample effects
 //!   (`many`, `nufft`; [`Synthesis`]); chirps in parallel with rayon.

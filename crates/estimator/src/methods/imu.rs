@@ -116,7 +116,7 @@ pub struct ImuIntegration {
     pub align_s: f64,
     /// Radar fixes needed in the window ([`ImuInit::Radar`]); default 3.
     pub min_fixes: usize,
-    /// Local gravity (m/s²); default [`STANDARD_GRAVITY_M_S2`].
+    /// Local gravity (m/s²); default `STANDARD_GRAVITY_M_S2`.
     pub gravity_m_s2: f64,
     track: Option<Track>,
     fixes: Vec<Fix>,

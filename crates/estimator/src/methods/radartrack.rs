@@ -28,7 +28,9 @@
 //!    at Silverman's bandwidth `n·(h/σ)⁵ ≈ 0.6` whatever n, so the observed `Σψ'` is as noisy
 //!    as it is large, and the mode sits where it is high (≈ 1.5× its expectation, measured) —
 //!    with it the sandwich was 30–40 % low. Each point's angle error moves all its samples
-//!    alike: `δs = s·(ĥ·δû)/(ĥ·û)`, added per point at the direction-cosine bounds. σ is never
+//!    alike: `δs = s·(ĥ·δû)/(ĥ·û)`, added per point at the direction-cosine bounds. When the
+//!    points' own modes disagree beyond their noise (χ² test, [`consistency_scale`], eq. 10),
+//!    the variance takes the Birge ratio. σ is never
 //!    below the speed's CRB. The heading's own error (no prior) is not propagated: with the
 //!    true heading as a prior the RMSE and the coverage do not change (clean 10 dB: 16.9 vs
 //!    17.1 mm/s, 85.5 % both, before this σ).
@@ -382,5 +384,68 @@ pub(crate) fn mode_sigma(
     }
     let ang: f64 = per_point.values().map(|x| x * x).sum();
     let var = (num.max(0.0) + ang) / (d * d);
+    let var = var * consistency_scale(samples, tags, &e, &per_point, h);
     if var.is_finite() { var.sqrt() } else { 0.0 }
+}
+
+/// False-alarm rate of the points' consistency test in [`consistency_scale`]: the noise model
+/// is rejected for 1 % of frames where it holds.
+const CONSISTENCY_FALSE_ALARM: f64 = 0.01;
+
+/// The factor on the mode's variance from the static points' agreement (docs/CRB.md §5,
+/// eq. 10): each point's own KDE mode `m_p` with its own sandwich variance
+/// `v_p = (Σ_l (Ψ_p,l² + 2Ψ_p,l·Ψ_p,l+2) + a_p²)/E_p²` (the terms of [`mode_sigma`] restricted
+/// to the point, at `m_p`; `E_p` its expected slope, `a_p` its angle term), and
+/// `T = Σ_p (m_p − m̄)²/v_p` about their inverse-variance mean m̄. Where the noise model holds,
+/// `T ~ χ²(P − 1)`; when `T` exceeds its `1 − CONSISTENCY_FALSE_ALARM` quantile the points
+/// disagree beyond their noise (a model error the sandwich cannot see: vibration, motion
+/// within the frame, multipath), and the variance is scaled by the Birge ratio `T/(P − 1)`;
+/// else 1. Gated rather than always applied because with a handful of points the ratio has
+/// few degrees of freedom and, applied always, would widen a σ that is right (measured: 2σ
+/// coverage 98.5–99.5 % on the clean calibration scene).
+fn consistency_scale(
+    samples: &[f64],
+    tags: &[(usize, usize)],
+    expected_slope: &[f64],
+    angle_terms: &std::collections::BTreeMap<usize, f64>,
+    h: f64,
+) -> f64 {
+    let psi = |r: f64| r * (-0.5 * (r / h).powi(2)).exp();
+    let mut groups: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+    for (i, &(pt, _)) in tags.iter().enumerate() {
+        groups.entry(pt).or_default().push(i);
+    }
+    let mut modes = Vec::new();
+    for (pt, idx) in &groups {
+        let g: Vec<f64> = idx.iter().map(|&i| samples[i]).collect();
+        let Some(mp) = crate::stats::kde_mode(&g, None, h) else {
+            continue;
+        };
+        let dp: f64 = idx.iter().map(|&i| expected_slope[i]).sum();
+        let mut big: std::collections::BTreeMap<usize, f64> = Default::default();
+        for &i in idx {
+            *big.entry(tags[i].1).or_default() += psi(samples[i] - mp);
+        }
+        let mut num = 0.0;
+        for (&l, &x) in &big {
+            num += x * x + big.get(&(l + 2)).map_or(0.0, |&y| 2.0 * x * y);
+        }
+        let a = angle_terms.get(pt).copied().unwrap_or(0.0);
+        let vp = (num.max(0.0) + a * a) / (dp * dp);
+        if vp.is_finite() && vp > 0.0 {
+            modes.push((mp, vp));
+        }
+    }
+    if modes.len() < 2 {
+        return 1.0;
+    }
+    let w: f64 = modes.iter().map(|&(_, v)| 1.0 / v).sum();
+    let mean = modes.iter().map(|&(m, v)| m / v).sum::<f64>() / w;
+    let t: f64 = modes.iter().map(|&(m, v)| (m - mean).powi(2) / v).sum();
+    let dof = modes.len() - 1;
+    if t > crate::fit::chi2_quantile(dof, CONSISTENCY_FALSE_ALARM) {
+        t / dof as f64
+    } else {
+        1.0
+    }
 }

@@ -226,7 +226,7 @@ impl std::str::FromStr for RadarConfig {
 
 impl RadarConfig {
     /// Parse and validate a `.cfg` text for `board`, or (`None`) for the board the file's own
-    /// lines point to ([`crate::device`]).
+    /// lines point to (`crate::device`).
     pub fn parse_for(text: &str, board: Option<Board>) -> Result<Self, CfgError> {
         let mut cfg = parse::parse_text(text)?;
         cfg.device = match board {
