@@ -221,8 +221,9 @@ impl Gridder {
         self.fft.process_with_scratch(&mut out[..ng], scratch);
     }
 
-    /// FFT bin holding output sample `n` (`m = n − n_c` mod `Ng`).
-    #[inline(always)]
+    /// FFT bin holding output sample `n` (`m = n − n_c` mod `Ng`; the many-echo path splits
+    /// this into two ranges instead).
+    #[cfg(test)]
     pub fn bin(&self, n: usize) -> usize {
         (n + self.ng - self.centre) % self.ng
     }
