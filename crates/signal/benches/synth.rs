@@ -55,8 +55,8 @@ fn bench(c: &mut Criterion) {
         let runs: [(usize, Synthesis, &[usize]); 4] = [
             (1, Synthesis::Auto, &[1, 10, 100, 1000, 10_000]),
             (2, Synthesis::Auto, &[1, 10, 100, 1000, 10_000]),
-            (1, Synthesis::Exact, &[10, 20, 100, 1000]),
-            (1, Synthesis::Fast, &[1, 10, 20, 100]),
+            (1, Synthesis::Exact, &[1, 5, 10, 20, 100, 1000]),
+            (1, Synthesis::Fast, &[1, 5, 10, 20, 100, 1000]),
         ];
         for (threads, mode, counts) in runs {
             let pool = rayon::ThreadPoolBuilder::new()
