@@ -431,7 +431,7 @@ fn setup_jobs(
             scr.exact.push(e.clone());
         }
     }
-    (!scr.jobs.is_empty()).then(|| Spread {
+    (!scr.jobs.is_empty()).then_some(Spread {
         c_mid: 0.5 * (c_lo + c_hi),
         c_half: 0.5 * (c_hi - c_lo),
         tau_mid: 0.5 * (t_lo + t_hi),
@@ -631,6 +631,7 @@ mod tests {
     /// The kept terms reproduce `e^{j y_c s_c}·e^{j y_τ s_τ}` within the module's bound: per
     /// sample below `E_S(n)`, in rms over the chirp below `TOL_RMS`.
     #[test]
+    #[allow(clippy::needless_range_loop)] // n, a, b index several tables at once
     fn kept_terms_meet_the_bound() {
         let n_tot = 284usize;
         let nc = 142.0;

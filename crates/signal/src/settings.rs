@@ -71,10 +71,10 @@ pub struct SignalSettings {
     /// step of 16 counts, as real DCA1000 captures show.
     pub adc_full_scale_dbm: f64,
     /// Echo-summing path: `"exact"` (the per-sample phasor-recurrence kernel), `"fast"` (the
-    /// gridded non-uniform-FFT path for many echoes, within ≈ 1e-6 of each echo's amplitude of
-    /// the exact kernel) or `"auto"` (fast from `AUTO_MIN_JOBS` echo-TX jobs per chirp). Default
-    /// `"exact"`: with LO phase noise and motion the gridded path is not yet faster than the exact
-    /// kernel (docs/PERFORMANCE.md), and its crossover is not measured. The environment variable
+    /// gridded non-uniform-FFT path for many echoes, within ≈ 1e-6 rms of each echo's amplitude
+    /// of the exact kernel) or `"auto"` (fast from `AUTO_MIN_JOBS` echo-TX jobs per chirp, the
+    /// measured crossover). Default `"exact"` (what the golden captures pin; the gridded path is
+    /// faster from ≈ 20 echoes per chirp, docs/PERFORMANCE.md). The environment variable
     /// `EGORADAR_SYNTHESIS` overrides it.
     pub synthesis: Synthesis,
 }

@@ -33,9 +33,12 @@ use rayon::prelude::*;
 use std::sync::Arc;
 
 /// `synthesis = "auto"` grids a chirp when it has at least this many (echo, TX) jobs; below,
-/// the exact kernel is faster. Measured crossover (`benches/synth.rs`, one core, paper frame):
-/// see docs/PERFORMANCE.md.
-pub const AUTO_MIN_JOBS: usize = 12;
+/// the exact kernel is faster. Set from the measured crossover (`benches/synth.rs`,
+/// `1thr_exact` against `1thr_fast` at 1–20 echoes, one core, paper frame, one TX per chirp):
+/// the ratio fast/exact of the criterion medians crosses 1 between 15 and 29 echoes (linear
+/// interpolation, default and noiseless settings, two runs on a shared 2-vCPU machine); see
+/// docs/PERFORMANCE.md.
+pub const AUTO_MIN_JOBS: usize = 20;
 
 /// Environment variable that overrides `[signal] synthesis` (`exact`, `fast` or `auto`), e.g.
 /// to run a test suite on the fast path.
