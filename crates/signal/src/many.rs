@@ -49,13 +49,15 @@
 //! `u_a(n) = ε_a (|y_c(n)|/2)^a/a!` and `v_b(n) = ε_b (|y_τ(n)|/2)^b/b!` — the same for every
 //! echo of the chirp. The criterion is its rms over the chirp's `N` samples,
 //! `‖E_S‖ = (N⁻¹ Σ_n E_S(n)²)^{1/2} ≤ `[`TOL_RMS`]. By Minkowski's inequality
-//! `‖E_S‖ ≤ Σ_{(a,b)∉S; a,b ≤ K} r_ab + R`, where
+//! `‖E_S‖ ≤ Σ_{(a,b)∉S; a ≤ K_c, b ≤ K_τ} r_ab + R`, where
 //! - `r_ab = ‖u_a v_b‖ = ε_a ε_b/(a!·b!)·(N⁻¹ Σ_n p_n^a q_n^b)^{1/2}`, `p_n = (y_c(n)/2)²`,
 //!   `q_n = (y_τ(n)/2)²`: computed per chirp from the moments of the actual `m` and `ω_n`;
-//! - `R = t(x_c)·(2e^{x_τ/2} − 1) + (2e^{x_c/2} − 1)·t(x_τ)` bounds (pointwise, so also in rms)
-//!   every term with `a` or `b` above `K` = [`ORDER_MAX`]: `t(x) = 2(x/2)^{K+1}/(K+1)! ·
-//!   1/(1 − x/(2(K+2)))` majorises `Σ_{k>K} ε_k (x/2)^k/k!` by a geometric series, and
-//!   `Σ_{k≥0} ε_k (x/2)^k/k! ≤ 2e^{x/2} − 1`.
+//! - `R = t(x_c, K_c)·(2e^{x_τ/2} − 1) + (2e^{x_c/2} − 1)·t(x_τ, K_τ)` bounds (pointwise, so
+//!   also in rms) every term with `a > K_c` or `b > K_τ`: `t(x, K) = 2(x/2)^{K+1}/(K+1)! ·
+//!   1/(1 − x/(2(K+2)))` majorises `Σ_{k>K} ε_k (x/2)^k/k!` by a geometric series (term ratio
+//!   `(x/2)/(k+1) ≤ x/(2(K+2))`), and `Σ_{k≥0} ε_k (x/2)^k/k! ≤ 2e^{x/2} − 1`. `K_c`, `K_τ` are
+//!   the smallest orders (≤ [`ORDER_MAX`]) whose share of `R` is ≤ `TOL_RMS/64`, so only
+//!   `(K_c + 1)(K_τ + 1)` moments are formed (e.g. 4 × 4 for the paper frame with phase noise).
 //!
 //! `S` takes the terms in decreasing `r_ab` until the rest (with `R`) sums to `≤ TOL_RMS`; a
 //! chirp that would need more than [`GRIDS_MAX`] grids (or has `max(x_c, x_τ) > 1` rad) goes to
@@ -157,14 +159,22 @@ fn eps(k: usize) -> f64 {
     if k == 0 { 1.0 } else { 2.0 }
 }
 
-/// `t(x)`: majorant of `Σ_{k>K} ε_k (x/2)^k/k!`, `K = ORDER_MAX` (module docs); `∞` when the
-/// geometric majorant does not converge.
-fn tail(x: f64) -> f64 {
-    let ratio = x / (2.0 * (NO + 1) as f64);
+/// `t(x, K)`: majorant of `Σ_{k>K} ε_k (x/2)^k/k!` (module docs); `∞` when the geometric
+/// majorant does not converge.
+fn tail(x: f64, k: usize) -> f64 {
+    let ratio = x / (2.0 * (k + 2) as f64);
     if ratio >= 1.0 {
         return f64::INFINITY;
     }
-    2.0 * (0.5 * x).powi(NO as i32) * INV_FACT[NO] / (1.0 - ratio)
+    2.0 * (0.5 * x).powi(k as i32 + 1) * INV_FACT[k + 1] / (1.0 - ratio)
+}
+
+/// Smallest order `K ≤ ORDER_MAX` of a factor whose tail, times the other factor's whole
+/// series `other` (≤ `2e^{x/2} − 1`), is within `TOL_RMS/64`; `ORDER_MAX` if none is.
+fn order_for(x: f64, other: f64) -> usize {
+    (0..=ORDER_MAX)
+        .find(|&k| tail(x, k) * other <= TOL_RMS / 64.0)
+        .unwrap_or(ORDER_MAX)
 }
 
 /// Kept terms `(a, b)` of the separable series, largest first, or `None` when more than
@@ -174,16 +184,26 @@ fn choose_terms(yc: &[f64], yt: &[f64], x_c: f64, x_t: f64) -> Option<Vec<(usize
     if x_c.max(x_t) > 1.0 {
         return None;
     }
-    let nb = if yt.is_empty() { 1 } else { NO };
-    // Moments N⁻¹ Σ_n p^a q^b, p = (y_c/2)², q = (y_τ/2)².
+    // Whole-series majorants Σ_k ε_k (x/2)^k/k! ≤ 2e^{x/2} − 1 of each factor.
+    let (whole_c, whole_t) = (2.0 * (0.5 * x_c).exp() - 1.0, 2.0 * (0.5 * x_t).exp() - 1.0);
+    let ka = order_for(x_c, whole_t);
+    let kb = if yt.is_empty() {
+        0
+    } else {
+        order_for(x_t, whole_c)
+    };
+    // Every term with a > K_c or b > K_τ, pointwise (so also in rms).
+    let r_tail =
+        tail(x_c, ka) * whole_t + whole_c * if yt.is_empty() { 0.0 } else { tail(x_t, kb) };
+    // Moments N⁻¹ Σ_n p^a q^b, p = (y_c/2)², q = (y_τ/2)², for a ≤ K_c, b ≤ K_τ.
     let mut mom = [[0.0f64; NO]; NO];
     for (n, &c) in yc.iter().enumerate() {
         let p = c * c;
         let q = yt.get(n).map_or(0.0, |t| t * t);
         let mut pa = 1.0;
-        for row in mom.iter_mut() {
+        for row in mom.iter_mut().take(ka + 1) {
             let mut qb = pa;
-            for v in row.iter_mut().take(nb) {
+            for v in row.iter_mut().take(kb + 1) {
                 *v += qb;
                 qb *= q;
             }
@@ -191,17 +211,15 @@ fn choose_terms(yc: &[f64], yt: &[f64], x_c: f64, x_t: f64) -> Option<Vec<(usize
         }
     }
     let inv_n = 1.0 / yc.len().max(1) as f64;
-    let mut terms: Vec<(f64, usize, usize)> = Vec::with_capacity(NO * nb);
-    for (a, row) in mom.iter().enumerate() {
-        for (b, &m) in row.iter().enumerate().take(nb) {
+    let mut terms: Vec<(f64, usize, usize)> = Vec::with_capacity(NO * NO);
+    for (a, row) in mom.iter().enumerate().take(ka + 1) {
+        for (b, &m) in row.iter().enumerate().take(kb + 1) {
             let r = eps(a) * eps(b) * INV_FACT[a] * INV_FACT[b] * (m * inv_n).sqrt();
             terms.push((r, a, b));
         }
     }
     // Largest first; ties by (a, b) so the order is fully determined.
     terms.sort_by(|x, y| y.0.total_cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
-    let r_tail = tail(x_c) * (2.0 * (0.5 * x_t).exp() - 1.0)
-        + (2.0 * (0.5 * x_c).exp() - 1.0) * if yt.is_empty() { 0.0 } else { tail(x_t) };
     // Smallest prefix whose complement (Minkowski, with the tail) stays within TOL_RMS; the
     // suffix sums are formed from the small end so that no cancellation enters.
     let mut rest = [r_tail; NO * NO + 1];
@@ -474,16 +492,21 @@ fn plan(
         scr.jt.resize(n_tot, 1.0); // J_0(0)
     }
     // E(n)/Ψ̂ = e^{j(2π c_mid (m² − h) + τ_mid ω_n)}/Ψ̂((n − n_c)/Ng).
+    // Two passes (phase, then a tight branch-free `cis` loop the compiler vectorises).
     scr.mid.clear();
     scr.mid.extend((0..n_tot).map(|n| {
         let m = n as f64 - nc;
-        let mut cyc = sp.c_mid * (m * m - h);
-        if let Some(w) = omega {
-            cyc += sp.tau_mid * w[n] * INV_2PI;
-        }
-        let (co, si) = cis_cycles(cyc);
-        Complex64::new(co, si) * g.deconv[n] as f64
+        let cyc = sp.c_mid * (m * m - h);
+        Complex64::new(
+            omega.map_or(cyc, |w| cyc + sp.tau_mid * w[n] * INV_2PI),
+            0.0,
+        )
     }));
+    for (v, &dc) in scr.mid.iter_mut().zip(&g.deconv) {
+        let (co, si) = cis_cycles(v.re);
+        let dc = dc as f64;
+        *v = Complex64::new(co * dc, si * dc);
+    }
     scr.post.clear();
     scr.post.reserve(terms.len() * n_tot);
     for &(a, b) in &terms {
