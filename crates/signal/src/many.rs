@@ -39,9 +39,10 @@
 //! is one NUFFT grid: the echo's complex weight times `T_a(s_c)·T_b(s_τ)` is spread, and after
 //! the FFT the grid is multiplied by `E(n)·ε_a ε_b j^{a+b} J_a(y_c(n)) J_b(y_τ(n))/Ψ̂`. The set
 //! `S` of kept terms is chosen per chirp from their sizes (below) — not a tensor product
-//! `a < K_c, b < K_τ`: e.g. for the paper frame with default impairments the chirp-rate
-//! corrections `(1, 0)`, `(2, 0)`, the phase-noise corrections `(0, 1)`, `(0, 2)` and the cross
-//! term `(1, 1)` are kept while `(2, 1)`, `(1, 2)`, `(0, 3)` are not.
+//! `a < K_c, b < K_τ`: e.g. for path rates up to 7.7 m/s and `|ω_n|` up to 3e5 rad/s (unit test
+//! `kept_terms_meet_the_bound`) the chirp-rate corrections `(1, 0)`, `(2, 0)`, the phase-noise
+//! corrections `(0, 1)`, `(0, 2)` and the cross term `(1, 1)` are kept while `(2, 1)`, `(1, 2)`,
+//! `(0, 3)` are not — 6 grids where the tensor product had 3 × 3.
 //!
 //! **Error bound.** `|T_k(s)| ≤ 1` on [−1, 1] and `|J_k(y)| ≤ (|y|/2)^k/k!` for real `y`
 //! (DLMF 10.14.4), so at sample `n` every gridded echo's truncation error, relative to its

@@ -34,10 +34,10 @@ use std::sync::Arc;
 
 /// `synthesis = "auto"` grids a chirp when it has at least this many (echo, TX) jobs; below,
 /// the exact kernel is faster. Set from the measured crossover (`benches/synth.rs`,
-/// `1thr_exact` against `1thr_fast` at 1–20 echoes, one core, paper frame, one TX per chirp):
-/// the ratio fast/exact of the criterion medians crosses 1 between 15 and 29 echoes (linear
-/// interpolation, default and noiseless settings, two runs on a shared 2-vCPU machine); see
-/// docs/PERFORMANCE.md.
+/// `1thr_exact` against `1thr_fast` at 5–100 echoes, one core, paper frame, one TX per chirp):
+/// the ratio fast/exact of the criterion medians crosses 1 between 9 and 32 echoes (linear
+/// interpolation, default and noiseless settings, four runs on a shared 2-vCPU machine), and at
+/// 20 it is 0.89–1.08 in all of them; see docs/PERFORMANCE.md.
 pub const AUTO_MIN_JOBS: usize = 20;
 
 /// Environment variable that overrides `[signal] synthesis` (`exact`, `fast` or `auto`), e.g.
