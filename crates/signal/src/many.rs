@@ -87,6 +87,7 @@ use crate::synth::{ChirpTiming, Prepared};
 use egoradar_radar::SPEED_OF_LIGHT_M_S;
 use num_complex::{Complex32, Complex64};
 use std::f64::consts::PI;
+use wide::f32x8;
 
 /// Bound on each dropped per-echo remainder (cubic/quartic phase, delay drift; rad), relative
 /// to the echo's amplitude.
@@ -562,8 +563,9 @@ fn spread_jobs(g: &Gridder, n_rx: usize, sp: &Spread, terms: &[(usize, usize)], 
             zr[k] = job.amp * co;
             zi[k] = job.amp * si;
         }
-        for k in 0..n_rx {
-            let (i0, w) = g.taps(job.f[k]);
+        // All slots' taps first: independent polynomial chains the CPU overlaps.
+        let taps: [(usize, f32x8); RX] = std::array::from_fn(|k| g.taps(job.f[k]));
+        for (k, &(i0, w)) in taps.iter().enumerate().take(n_rx) {
             let w = w.to_array();
             let tc = cheb((job.c[k] - sp.c_mid) * inv_c, a_max);
             let tt = cheb((job.tau[k] - sp.tau_mid) * inv_t, b_max);

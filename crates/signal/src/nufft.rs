@@ -20,8 +20,8 @@
 //!
 //! **Kernel evaluation.** Per point the 8 tap weights `ψ(i − W/2 + 1 − δ)`, `δ = frac(x_p)`,
 //! come from one degree-[`DEG`] polynomial per tap in `s = 2δ − 1` (Chebyshev interpolation of
-//! ψ computed at construction, converted to monomials), evaluated by Horner across the 8 taps in
-//! one `f32x8`. The unit test bounds the fit error (< 2e-7 of ψ's peak over a fine δ grid).
+//! ψ computed at construction, converted to monomials), evaluated by Estrin's scheme across the
+//! 8 taps in one `f32x8`. The unit test bounds the fit error (< 2e-7 of ψ's peak over a fine δ grid).
 
 use crate::fast::round_ne;
 use num_complex::Complex32;
@@ -85,7 +85,7 @@ pub(crate) struct Gridder {
     pub centre: usize,
     /// Fine-grid size `Ng` (smooth, ≥ 2N).
     pub ng: usize,
-    /// Horner coefficients, highest degree first: `coef[k]` holds the 8 taps' coefficient of
+    /// Polynomial coefficients, highest degree first: `coef[k]` holds the 8 taps' coefficient of
     /// `s^{DEG−k}`.
     coef: [f32x8; DEG + 1],
     /// `1/Ψ̂((n − n_c)/Ng)` for `n` in `0..N`.
@@ -191,10 +191,18 @@ impl Gridder {
             i0 -= self.ng;
         }
         let s = f32x8::splat((2.0 * delta - 1.0) as f32);
-        let mut p = self.coef[0];
-        for c in &self.coef[1..] {
-            p = p * s + *c;
-        }
+        // Estrin's scheme for the degree-7 polynomial (coef[k] is the s^{7−k} coefficient):
+        // `(c0 + c1 s) + s²(c2 + c3 s) + s⁴((c4 + c5 s) + s²(c6 + c7 s))` — three dependent
+        // multiply-add levels instead of Horner's seven (the taps are latency-bound).
+        const _: () = assert!(DEG == 7);
+        let c = &self.coef;
+        let s2 = s * s;
+        let s4 = s2 * s2;
+        let p01 = c[7] + c[6] * s;
+        let p23 = c[5] + c[4] * s;
+        let p45 = c[3] + c[2] * s;
+        let p67 = c[1] + c[0] * s;
+        let p = (p01 + s2 * p23) + s4 * (p45 + s2 * p67);
         (i0, p)
     }
 
