@@ -260,15 +260,15 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "663944163e17e2288f3bc35959029b3fca6de4642ce0fd8001d2be72d01d785e",
+                "0cbf867975c4b5a47934013fbcfa00762e51592242c0f4d9330e8dd4e28eb3ee",
             ),
             (
                 "results.json",
-                "cc5e02f3f80ea8360945dd044a8d8b008b01a2fd5cc579229124fe8c012569a9",
+                "572d7e649303e4393451cb2706f7af797fa79acacff3d41740effda2d0ad2417",
             ),
             (
                 "report.md",
-                "b28f368bf486bd7c1076810ee417adabefed811198c6e1d2190e4ff2fee8079a",
+                "c61590e39ccf9de6cc4928e49aa691709eab59d81ef0bf00acf605ea99b97fdf",
             ),
             (
                 "run.json",

@@ -180,3 +180,35 @@ fn radartrack_mean_error_within_10_percent_at_sub_mm_s() {
         }
     }
 }
+
+/// `kellner` below its zero-velocity gate (REVE: |v_r| quantile < 0.05 m/s) reports 0, and its
+/// σ then covers the speed it set to zero: σ² = tr(Σ + v̂v̂ᵀ) ≥ |v̂|², so a 15 mm/s radar
+/// reads 0 with 2σ ≥ 15 mm/s, not "0 ± 0.03 mm/s".
+#[test]
+fn kellner_zero_velocity_gate_reports_its_bias_in_sigma() {
+    let cfg = paper_cfg();
+    let mut fe = FrontEnd::new(&cfg, FrontEndConfig::default()).unwrap();
+    let mut est = make_estimator("kellner", 7).unwrap();
+    let scene = Scene::moving(
+        0.015,
+        10.0,
+        vec![
+            Target::static_at(2.2, -35.0, 100.0),
+            Target::static_at(2.9, -12.0, 100.0),
+            Target::static_at(3.6, 8.0, 100.0),
+            Target::static_at(4.3, 27.0, 100.0),
+            Target::static_at(5.0, 44.0, 100.0),
+        ],
+    );
+    let frame = synth_frame(&cfg, &scene, 0, 1);
+    let product = fe.process(&frame).unwrap();
+    let e = est
+        .estimate(&FrameInput::new(&frame, &cfg).with_front_end(&product))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(e.speed_m_s, 0.0, "the gate fires below 0.05 m/s");
+    assert!(
+        2.0 * e.sigma_speed_m_s >= 0.015,
+        "2σ = {} m/s does not reach the true 15 mm/s",
+        2.0 * e.sigma_speed_m_s
+    );
+}

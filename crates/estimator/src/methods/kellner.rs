@@ -3,7 +3,8 @@
 //!
 //! Defaults (the open-source REVE package; docs/PHYSICS.md §6): ≥ 3 points with SNR > 5 dB, |azimuth| and |elevation| < 60°, range
 //! 0.25–100 m; zero-velocity gate: if the `(1 − outlier_fraction)` quantile of |v_r| is below
-//! 0.05 m/s, the velocity is 0 and the inliers are the points under the gate; otherwise RANSAC
+//! 0.05 m/s, the velocity is 0 (its covariance the mean-square error about the fit's v̂,
+//! `Σ + v̂v̂ᵀ`) and the inliers are the points under the gate; otherwise RANSAC
 //! with 3-point samples, inlier band 0.15 m/s and `⌊ln(1 − 0.9999)/ln(1 − 0.6³)⌋ = 37`
 //! iterations, then least squares on the best inlier set, rejected if `cond(HᵀH) ≥ 1e3`.
 //! REVE's covariance `eᵀe/(n − p)·(HᵀH)⁻¹` rests on n − p residuals (one, for 3 points in 2-D),
@@ -253,7 +254,18 @@ impl SpeedEstimator for Kellner {
         }
         let mut vel = fit.velocity();
         if zero {
-            // REVE's zero-velocity gate: the velocity is 0, its uncertainty that of the fit.
+            // REVE's zero-velocity gate: the velocity is reported as 0. Its covariance is the
+            // mean-square error of that value about the velocity: the fit's (unbiased) v̂ has
+            // covariance Σ, and reporting 0 instead adds the bias −v̂, so
+            // `E[(0 − v)(0 − v)ᵀ] ≈ Σ + v̂·v̂ᵀ` (m²/s²). With Σ alone a radar creeping at
+            // 15 mm/s read "0 ± 0.03 mm/s" on the embedded suite (`speed_ugv_0p015`: every
+            // frame off by > 10σ).
+            let vh = vel.vector_m_s();
+            for (i, a) in vh.iter().enumerate() {
+                for (j, b) in vh.iter().enumerate() {
+                    vel.covariance_m2_s2[i][j] += a * b;
+                }
+            }
             vel.x_m_s = 0.0;
             vel.y_m_s = 0.0;
             vel.z_m_s = vel.z_m_s.map(|_| 0.0);
