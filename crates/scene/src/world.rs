@@ -332,8 +332,12 @@ impl SimWorld {
     /// State of the array reference point (the virtual array's phase centre, carried by the
     /// radar body: `world_from_radar ∘ point(c)`, so its velocity is `v + ω × R·c`) at `t_s`.
     pub(crate) fn reference_state(&self, t_s: f64) -> BodyState {
-        self.radar_state(t_s)
-            .compose(&BodyState::point(self.reference_m))
+        self.reference_of(&self.radar_state(t_s))
+    }
+
+    /// The reference point's state carried by the radar body's state `radar`.
+    fn reference_of(&self, radar: &BodyState) -> BodyState {
+        radar.compose(&BodyState::point(self.reference_m))
     }
 
     /// The array reference point in the radar frame (m): the virtual array's phase centre.
@@ -344,8 +348,7 @@ impl SimWorld {
     /// Truth of the radar's array reference point at `t_s`.
     pub fn truth_at(&self, t_s: f64) -> Truth {
         let radar = self.radar_state(t_s);
-        let reference = radar.compose(&BodyState::point(self.reference_m));
-        Truth::from_state(t_s, &reference, radar.isometry())
+        Truth::from_state(t_s, &self.reference_of(&radar), radar.isometry())
     }
 
     /// Time of a frame's truth: ramp start of chirp 0 of loop `n_loops/2` (s).
