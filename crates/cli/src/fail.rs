@@ -46,7 +46,7 @@ enum Blame {
 
 /// The blame one error in a chain carries by its type and variant, if it carries one.
 fn blame(e: &(dyn Error + 'static)) -> Option<Blame> {
-    use egoradar_bench::{CaptureError, FailureCause, SceneFailure, StressError};
+    use egoradar_bench::{CaptureError, FailureCause, StressError};
     let input = |yes: bool| Some(if yes { Blame::Input } else { Blame::Run });
     if e.is::<BadInput>()
         || e.is::<egoradar_scene::SceneError>()
@@ -61,9 +61,7 @@ fn blame(e: &(dyn Error + 'static)) -> Option<Blame> {
     {
         return Some(Blame::Input);
     }
-    if let Some(f) = e.downcast_ref::<SceneFailure>() {
-        return input(f.is_bad_input());
-    }
+    // A `SceneFailure` is decided by its cause, the next error in the chain.
     if let Some(c) = e.downcast_ref::<FailureCause>() {
         return input(c.is_bad_input());
     }
