@@ -18,11 +18,26 @@
 //!   and `E[χ²_s] = tr(S⁻¹MSMᵀ)` its expectation under the noise model (M the residual-maker;
 //!   = dof for weighted LS, ≥ dof for unweighted LS with unequal s_i), so residuals larger than
 //!   the noise explains widen it (never narrow it).
+//! - Pooled over frames ([`ResidualPool`], `docs/CRB.md` §6, eq. 11): one frame of a handful of
+//!   points has one or two residual degrees of freedom, too few to see a model error (floor
+//!   multipath blending two Doppler shifts in one cell, an unobserved v_z leaking through the
+//!   points' elevations) that the next frames share. A method keeps the last
+//!   [`POOL_FRAMES`] frames' (χ²_s, E[χ²_s]); when their sum rejects the noise model at
+//!   [`POOL_FALSE_ALARM`], the covariance takes the pooled ratio `Σχ²_s/ΣE[χ²_s]` where it
+//!   exceeds the frame's own.
 //! - A speed past λ_eff/(4T) is [`NoEstimate::Aliased`].
 
 use crate::crb::{PointSigma, VelocityModel};
 use crate::estimate::{NoEstimate, Velocity};
 use nalgebra::{DMatrix, DVector};
+use std::collections::VecDeque;
+
+/// Frames a [`ResidualPool`] holds: one second at the paper's 10 frames/s, short against the
+/// seconds over which a platform's multipath geometry and vertical motion change.
+pub(crate) const POOL_FRAMES: usize = 10;
+
+/// False-alarm probability of the pooled residual test (as radartrack's consistency test).
+pub(crate) const POOL_FALSE_ALARM: f64 = 0.01;
 
 /// Fit settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,6 +86,54 @@ pub struct VelocityFit {
     pub dof: usize,
     /// Residuals over effective σ.
     pub normalised_residuals: Vec<f64>,
+    /// `χ²_s = Σ r_i²/s_i²` (module docs).
+    pub chi2_s: f64,
+    /// Its expectation under the noise model, `tr(S⁻¹MSMᵀ)` (module docs).
+    pub expected_chi2: f64,
+    /// The factor applied to the covariance (≥ 1; 1 without the Birge ratio).
+    pub covariance_scale: f64,
+}
+
+/// The residual χ² of a method's last [`POOL_FRAMES`] accepted fits (module docs; `docs/CRB.md`
+/// eq. 11). A fresh pool per capture: the bench and `estimate` make one estimator per scene.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ResidualPool {
+    recent: VecDeque<(f64, f64)>,
+}
+
+impl ResidualPool {
+    /// Add `fit`'s (χ²_s, E[χ²_s]) and widen its covariance by the pooled ratio
+    /// `R = Σχ²_s/ΣE[χ²_s]` when `Σχ²_s` exceeds the `1 − POOL_FALSE_ALARM` quantile of
+    /// χ²(round ΣE) and `R` exceeds the fit's own scale. Never narrows.
+    pub(crate) fn widen(&mut self, fit: &mut VelocityFit) {
+        let ratio = self.pooled_ratio(fit.chi2_s, fit.expected_chi2);
+        if ratio > fit.covariance_scale {
+            fit.param_cov *= ratio / fit.covariance_scale;
+            fit.covariance_scale = ratio;
+        }
+    }
+
+    /// Add one frame's χ² statistic and its expectation; the pooled ratio `Σχ²/ΣE` when the
+    /// pooled test rejects (module docs), else 1. A non-finite or empty statistic is not added.
+    pub(crate) fn pooled_ratio(&mut self, chi2: f64, expected: f64) -> f64 {
+        if chi2.is_finite() && chi2 >= 0.0 && expected.is_finite() && expected > 0.0 {
+            if self.recent.len() == POOL_FRAMES {
+                self.recent.pop_front();
+            }
+            self.recent.push_back((chi2, expected));
+        }
+        let chi2: f64 = self.recent.iter().map(|x| x.0).sum();
+        let expected: f64 = self.recent.iter().map(|x| x.1).sum();
+        if !(expected > 0.0) {
+            return 1.0;
+        }
+        let dof = expected.round().max(1.0) as usize;
+        if chi2 > chi2_quantile(dof, POOL_FALSE_ALARM) {
+            chi2 / expected
+        } else {
+            1.0
+        }
+    }
 }
 
 impl VelocityFit {
@@ -295,6 +358,9 @@ pub fn fit_velocity(
         chi2_per_dof: chi2_s / dof as f64,
         dof,
         normalised_residuals: resid.iter().zip(&s2).map(|(r, s)| r / s.sqrt()).collect(),
+        chi2_s,
+        expected_chi2,
+        covariance_scale: birge,
     };
     // The speed's σ (gᵀΣg) can still overflow where Σ is finite but huge.
     if !fit.velocity().sigma_speed_m_s().is_finite() {
@@ -318,6 +384,60 @@ pub(crate) fn check_aliasing(speed_m_s: f64, v_max_m_s: f64) -> Result<(), NoEst
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_pool_widens_on_a_shared_model_error_and_not_on_noise() {
+        // Noise alone: χ² at its expectation every frame never widens.
+        let mut p = ResidualPool::default();
+        for _ in 0..25 {
+            assert_eq!(p.pooled_ratio(1.0, 1.0), 1.0);
+        }
+        // A model error the frames share: three frames at χ² = 30 (dof 1), then a frame whose
+        // own residual happens to be small still gets the pooled ratio (90.1/4).
+        let mut p = ResidualPool::default();
+        for _ in 0..3 {
+            p.pooled_ratio(30.0, 1.0);
+        }
+        let r = p.pooled_ratio(0.1, 1.0);
+        assert!((r - 90.1 / 4.0).abs() < 1e-12, "{r}");
+        // The pool forgets after POOL_FRAMES frames of noise.
+        let mut last = r;
+        for _ in 0..POOL_FRAMES {
+            last = p.pooled_ratio(1.0, 1.0);
+        }
+        assert_eq!(last, 1.0);
+        // A non-finite statistic is not added and does not poison the pool.
+        assert_eq!(p.pooled_ratio(f64::NAN, 1.0), 1.0);
+        // `widen` only ever multiplies the covariance up, from the fit's own scale.
+        let pts: Vec<PointSigma> = [(-0.3f64, 0.2), (0.1, 0.25), (0.4, 0.15), (0.7, 0.3)]
+            .iter()
+            .map(|&(az, vr)| PointSigma {
+                direction: [az.sin(), az.cos(), 0.0],
+                radial_velocity_m_s: vr,
+                sigma_vr_m_s: 1e-3,
+                sigma_ux: 0.0,
+                sigma_uz: 0.0,
+            })
+            .collect();
+        let fit = fit_velocity(
+            &pts,
+            VelocityModel::Planar,
+            &FitOptions {
+                systematic_m_s: 1.0,
+                ..FitOptions::default()
+            },
+        )
+        .unwrap();
+        let mut pool = ResidualPool::default();
+        for _ in 0..5 {
+            pool.pooled_ratio(1e6, 2.0);
+        }
+        let mut wide = fit.clone();
+        pool.widen(&mut wide);
+        assert!(wide.covariance_scale > fit.covariance_scale);
+        let k = wide.covariance_scale / fit.covariance_scale;
+        assert!((wide.param_cov[(0, 0)] / fit.param_cov[(0, 0)] - k).abs() < 1e-9 * k);
+    }
     use crate::methods::direction;
 
     fn pts(v: [f64; 3], angles: &[(f64, f64)], s: f64) -> Vec<PointSigma> {

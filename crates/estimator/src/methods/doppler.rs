@@ -17,7 +17,7 @@
 use super::FrontEndCache;
 use crate::crb::{PointSigma, point_bound};
 use crate::estimate::{Diagnostics, Estimate, FrameInput, NoEstimate, SpeedEstimator};
-use crate::fit::{FitOptions, choose_model, fit_velocity};
+use crate::fit::{FitOptions, ResidualPool, choose_model, fit_velocity};
 use crate::freq::{dtft, flatten_envelope, quinn2};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, Point};
 use crate::segment::{SegmentParams, segment};
@@ -38,6 +38,7 @@ pub(crate) struct DopplerBaseline {
     /// Segmentation parameters.
     pub segment: SegmentParams,
     cache: FrontEndCache,
+    pool: ResidualPool,
 }
 
 impl DopplerBaseline {
@@ -47,6 +48,7 @@ impl DopplerBaseline {
             kind,
             segment: SegmentParams::default(),
             cache: FrontEndCache::new(FrontEndConfig::default()),
+            pool: ResidualPool::default(),
         }
     }
 }
@@ -131,7 +133,10 @@ impl SpeedEstimator for DopplerBaseline {
             birge: kind != DopplerKind::Argmax,
             ..FitOptions::default()
         };
-        let fit = fit_velocity(&pts, model, &opts)?;
+        let mut fit = fit_velocity(&pts, model, &opts)?;
+        if opts.birge {
+            self.pool.widen(&mut fit);
+        }
         let v = fit.velocity_m_s;
         let (speed, alpha) = super::speed_and_heading(v, model, &p.timing)?;
         let vel = fit.velocity();

@@ -20,7 +20,7 @@
 use super::{FrontEndCache, direction};
 use crate::crb::{PointSigma, VelocityModel, point_bound};
 use crate::estimate::{Diagnostics, Estimate, FrameInput, NoEstimate, PointLabel, SpeedEstimator};
-use crate::fit::{FitOptions, check_aliasing, fit_velocity};
+use crate::fit::{FitOptions, ResidualPool, check_aliasing, fit_velocity};
 use crate::frontend::FrontEndConfig;
 use nalgebra::{DMatrix, DVector};
 use rand::{RngExt, SeedableRng};
@@ -97,6 +97,7 @@ pub(crate) struct Kellner {
     pub params: KellnerParams,
     seed: u64,
     cache: FrontEndCache,
+    pool: ResidualPool,
 }
 
 impl Kellner {
@@ -106,6 +107,7 @@ impl Kellner {
             params: KellnerParams::default(),
             seed,
             cache: FrontEndCache::new(FrontEndConfig::default()),
+            pool: ResidualPool::default(),
         }
     }
 }
@@ -237,7 +239,7 @@ impl SpeedEstimator for Kellner {
             .iter()
             .map(|&i| point_bound(p, &p.points[valid[i]]))
             .collect();
-        let fit = fit_velocity(
+        let mut fit = fit_velocity(
             &pts,
             model,
             &FitOptions {
@@ -246,6 +248,7 @@ impl SpeedEstimator for Kellner {
                 ..FitOptions::default()
             },
         )?;
+        self.pool.widen(&mut fit);
         for &i in &valid {
             labels[i] = PointLabel::Dynamic;
         }

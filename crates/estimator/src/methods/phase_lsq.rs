@@ -24,7 +24,7 @@
 use super::{FrontEndCache, direction};
 use crate::crb::{PointSigma, VelocityModel, point_bound};
 use crate::estimate::{Diagnostics, Estimate, FrameInput, NoEstimate, SpeedEstimator};
-use crate::fit::{FitOptions, VelocityFit, choose_model, fit_velocity};
+use crate::fit::{FitOptions, ResidualPool, VelocityFit, choose_model, fit_velocity};
 use crate::freq::{TimedSample, ml_chirp_fit};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, Point, estimate_angle};
 use crate::segment::{SegmentParams, segment};
@@ -75,6 +75,7 @@ pub(crate) struct PhaseLsq {
     pub params: PhaseLsqParams,
     cache: FrontEndCache,
     prev: Option<PreviousPoints>,
+    pool: ResidualPool,
 }
 
 impl Default for PhaseLsq {
@@ -83,6 +84,7 @@ impl Default for PhaseLsq {
             params: PhaseLsqParams::default(),
             cache: FrontEndCache::new(FrontEndConfig::default()),
             prev: None,
+            pool: ResidualPool::default(),
         }
     }
 }
@@ -224,7 +226,8 @@ impl SpeedEstimator for PhaseLsq {
             .collect();
         let pts: Vec<PointSigma> = ms.iter().map(PointMeasurement::sigma).collect();
         let model = choose_model(&pts, input.heading_prior_rad, prm.min_elevation_spread_rad);
-        let fit = robust_velocity(&ms, model, prm.huber_k, prm.max_cond)?;
+        let mut fit = robust_velocity(&ms, model, prm.huber_k, prm.max_cond)?;
+        self.pool.widen(&mut fit);
         let v = fit.velocity_m_s;
         if let (Some(gate), Some(pr)) = (prm.tangential_gate_rad, &prev)
             && input.t_s > pr.t_s

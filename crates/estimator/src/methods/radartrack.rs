@@ -40,7 +40,7 @@ use crate::crb::direction_cosine_crb;
 use crate::estimate::{
     BinPhase, Diagnostics, Estimate, FrameInput, NoEstimate, SpeedEstimator, Velocity,
 };
-use crate::fit::check_aliasing;
+use crate::fit::{ResidualPool, check_aliasing};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, estimate_angle};
 use crate::quartic::speed_from_sample;
 use crate::segment::{SegmentParams, segment};
@@ -82,6 +82,7 @@ pub(crate) struct RadarTrack {
     /// Parameters.
     pub params: RadarTrackParams,
     cache: FrontEndCache,
+    pool: ResidualPool,
 }
 
 impl Default for RadarTrack {
@@ -89,6 +90,7 @@ impl Default for RadarTrack {
         RadarTrack {
             params: RadarTrackParams::default(),
             cache: FrontEndCache::new(FrontEndConfig::default()),
+            pool: ResidualPool::default(),
         }
     }
 }
@@ -302,7 +304,16 @@ impl SpeedEstimator for RadarTrack {
             crate::crb::speed_crb_m_s(&pts, v, crate::crb::VelocityModel::KnownHeading(alpha))
                 .unwrap_or(0.0)
         };
-        let sigma = mode_sigma(&samples, &tags, &scales, &bin_terms, mode, h).max(crb);
+        let sigma = mode_sigma(
+            &samples,
+            &tags,
+            &scales,
+            &bin_terms,
+            mode,
+            h,
+            &mut self.pool,
+        )
+        .max(crb);
         let u = heading_unit(alpha);
         let mut cov = [[0.0; 3]; 3];
         for i in 0..2 {
@@ -329,7 +340,8 @@ impl SpeedEstimator for RadarTrack {
 /// σ of the KDE mode `mode` (bandwidth `h`) of `samples` (module docs, step 8; docs/CRB.md §5,
 /// eqs. 7–9): `tags[i]` is the (static point, loop) of sample i, `scales[i]` its relative noise
 /// scale (any unit, compared within a bin only); `bins` lists (point, first, end, angle term
-/// per unit speed) of each bin's sample range. Returns m/s.
+/// per unit speed) of each bin's sample range; `pool` the last frames' consistency statistics
+/// (`docs/CRB.md` eq. 11). Returns m/s.
 pub(crate) fn mode_sigma(
     samples: &[f64],
     tags: &[(usize, usize)],
@@ -337,6 +349,7 @@ pub(crate) fn mode_sigma(
     bins: &[(usize, usize, usize, f64)],
     mode: f64,
     h: f64,
+    pool: &mut ResidualPool,
 ) -> f64 {
     if samples.is_empty() || !(h > 0.0) {
         return 0.0;
@@ -384,7 +397,10 @@ pub(crate) fn mode_sigma(
     }
     let ang: f64 = per_point.values().map(|x| x * x).sum();
     let var = (num.max(0.0) + ang) / (d * d);
-    let var = var * consistency_scale(samples, tags, &e, &per_point, h);
+    // The frame's own gated scale, or the last frames' pooled one where larger (eq. 11).
+    let (own, stat) = consistency_scale(samples, tags, &e, &per_point, h);
+    let pooled = stat.map_or(1.0, |(t, dof)| pool.pooled_ratio(t, dof as f64));
+    let var = var * own.max(pooled);
     if var.is_finite() { var.sqrt() } else { 0.0 }
 }
 
@@ -400,7 +416,7 @@ const CONSISTENCY_FALSE_ALARM: f64 = 0.01;
 /// `T ~ χ²(P − 1)`; when `T` exceeds its `1 − CONSISTENCY_FALSE_ALARM` quantile the points
 /// disagree beyond their noise (a model error the sandwich cannot see: vibration, motion
 /// within the frame, multipath), and the variance is scaled by the Birge ratio `T/(P − 1)`;
-/// else 1. Gated rather than always applied because with a handful of points the ratio has
+/// else 1; also returns `(T, P − 1)` for the pooled test. Gated rather than always applied because with a handful of points the ratio has
 /// few degrees of freedom and, applied always, would widen a σ that is right (measured: 2σ
 /// coverage 98.5–99.5 % on the clean calibration scene).
 fn consistency_scale(
@@ -409,7 +425,7 @@ fn consistency_scale(
     expected_slope: &[f64],
     angle_terms: &std::collections::BTreeMap<usize, f64>,
     h: f64,
-) -> f64 {
+) -> (f64, Option<(f64, usize)>) {
     let psi = |r: f64| r * (-0.5 * (r / h).powi(2)).exp();
     let mut groups: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
     for (i, &(pt, _)) in tags.iter().enumerate() {
@@ -437,15 +453,16 @@ fn consistency_scale(
         }
     }
     if modes.len() < 2 {
-        return 1.0;
+        return (1.0, None);
     }
     let w: f64 = modes.iter().map(|&(_, v)| 1.0 / v).sum();
     let mean = modes.iter().map(|&(m, v)| m / v).sum::<f64>() / w;
     let t: f64 = modes.iter().map(|&(m, v)| (m - mean).powi(2) / v).sum();
     let dof = modes.len() - 1;
-    if t > crate::fit::chi2_quantile(dof, CONSISTENCY_FALSE_ALARM) {
+    let own = if t > crate::fit::chi2_quantile(dof, CONSISTENCY_FALSE_ALARM) {
         t / dof as f64
     } else {
         1.0
-    }
+    };
+    (own, Some((t, dof)))
 }
