@@ -108,7 +108,7 @@ shutil.rmtree(suite, ignore_errors=True)
 shutil.copy(ROOT / "scenes" / "radar" / "iwr1843_radartrack.cfg", suite / "radar")
 for name in ("speed_ugv_0p015", "speed_ugv_0p028"):
     shutil.copy(SCENES / f"{name}.toml", suite / "paper")
-result = egoradar.bench(suite / "paper", methods=["radartrack", "doppler-interp", "phase-lsq"],
+result = egoradar.bench(suite / "paper", methods=["radartrack", "doppler-interp", "doppler-lsq"],
                         python_estimators={"numpy-phase": numpy_phase_speed},
                         frames=args.frames, seed=1, out=args.out / "report")
 print("\nmethod          MAE (mm/s)  frames with an estimate")

@@ -139,11 +139,11 @@ fn os_cfar_recovers_the_corridor_reflectors_that_ca_cfar_masks() {
     // keeps one corner (plus a wall glint beyond the 70° field), too few static points with the
     // heading unknown. OS-CFAR (rank 0.75) ignores the strong neighbours and keeps the corners.
     let t = tiny_suite(&["stress_corridor"]);
-    ok(&bench(t.path(), "ca", &["--methods", "phase-lsq"]));
+    ok(&bench(t.path(), "ca", &["--methods", "doppler-lsq"]));
     ok(&bench(
         t.path(),
         "os",
-        &["--methods", "phase-lsq", "--cfar", "os"],
+        &["--methods", "doppler-lsq", "--cfar", "os"],
     ));
     let ok_rows = |d: &str| {
         rows(t.path().join(d).join("results.csv"))
@@ -164,12 +164,12 @@ fn os_cfar_recovers_the_corridor_reflectors_that_ca_cfar_masks() {
     ok(&bench(
         t.path(),
         "s0",
-        &["--methods", "phase-lsq", "--shard", "0/2"],
+        &["--methods", "doppler-lsq", "--shard", "0/2"],
     ));
     ok(&bench(
         t.path(),
         "s1",
-        &["--methods", "phase-lsq", "--shard", "1/2", "--cfar", "os"],
+        &["--methods", "doppler-lsq", "--shard", "1/2", "--cfar", "os"],
     ));
     let o = egoradar_in(t.path(), &["bench", "merge", "s0", "s1", "--out", "m"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));

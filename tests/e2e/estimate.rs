@@ -74,7 +74,7 @@ fn estimate_writes_rows_and_mae() {
         "estimate",
         tmp.path().to_str().unwrap(),
         "--method",
-        "radartrack,phase-lsq,doppler-argmax",
+        "radartrack,doppler-lsq,doppler-argmax",
         "--out",
         out_csv.to_str().unwrap(),
     ]);
@@ -118,7 +118,7 @@ fn estimate_writes_rows_and_mae() {
         assert!((s - truth).abs() < tol, "{r:?}");
     }
     let stdout = String::from_utf8(out.stdout).unwrap();
-    for m in ["radartrack", "phase-lsq", "doppler-argmax"] {
+    for m in ["radartrack", "doppler-lsq", "doppler-argmax"] {
         let line = stdout
             .lines()
             .find(|l| l.starts_with(&format!("MAE {m}:")))
@@ -137,7 +137,7 @@ fn estimate_writes_rows_and_mae() {
         "estimate",
         tmp.path().to_str().unwrap(),
         "--method",
-        "phase-lsq",
+        "doppler-lsq",
         "--cfar",
         "os",
     ]);
@@ -149,7 +149,7 @@ fn estimate_writes_rows_and_mae() {
     let os_text = String::from_utf8(os.stdout).unwrap();
     let speeds = |t: &str| -> Vec<f64> {
         t.lines()
-            .filter(|l| l.contains(",phase-lsq,"))
+            .filter(|l| l.contains(",doppler-lsq,"))
             .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
             .collect()
     };

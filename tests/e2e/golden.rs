@@ -260,19 +260,19 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "0cbf867975c4b5a47934013fbcfa00762e51592242c0f4d9330e8dd4e28eb3ee",
+                "3b5f4c39837752529c7bd549f2c546d7a36dabe4c24056365ad2831efbb469f0",
             ),
             (
                 "results.json",
-                "572d7e649303e4393451cb2706f7af797fa79acacff3d41740effda2d0ad2417",
+                "ff06b9ebbceb8040f8f6fb96ffb4c3b7e4ae6e9a0dd3be713b31c639baed507b",
             ),
             (
                 "report.md",
-                "c61590e39ccf9de6cc4928e49aa691709eab59d81ef0bf00acf605ea99b97fdf",
+                "f4d73e4885fb29e91c78bfad2417ced00bd412d0e09cfd67efe2fdffb33abd89",
             ),
             (
                 "run.json",
-                "74a8596f036e5a719335ed8da79b0b56dde4993fe0279621e60c44e634b716ef",
+                "4249ffa182e0e9399fd7563436d16e1cb0fa95b689cf0486ebb66512bf12a7dc",
             ),
         ],
     );

@@ -65,7 +65,7 @@ fn view_writes_a_verified_recording() {
         "radar/range_azimuth",
         "series/speed/truth",
         "series/speed/radartrack",
-        "series/speed/phase-lsq",
+        "series/speed/doppler-lsq",
         "series/snr_db",
     ] {
         cmd.args(["--expect-entity", e]);

@@ -226,7 +226,7 @@ pub(crate) fn winner(v: &Verdict) -> Option<&str> {
 }
 
 /// The sentence for one group (no trailing period), e.g.
-/// `High: **phase-lsq wins** (phase-lsq 0.52 mm/s on 30/30; closest kellner …)`.
+/// `High: **doppler-lsq wins** (doppler-lsq 0.52 mm/s on 30/30; closest kellner …)`.
 pub(crate) fn describe(
     group: &str,
     rows: &[&ResultRow],

@@ -60,7 +60,7 @@ pub(crate) fn method_colour(method: &str) -> RGBColor {
     ];
     match method {
         "radartrack" => RGBColor(0, 114, 178),
-        "phase-lsq" => RGBColor(213, 94, 0),
+        "doppler-lsq" => RGBColor(213, 94, 0),
         "doppler-argmax" => RGBColor(230, 159, 0),
         "doppler-interp" => RGBColor(0, 158, 115),
         "kellner" => RGBColor(204, 121, 167),
@@ -96,7 +96,7 @@ pub(crate) enum Marker {
 pub(crate) fn method_marker(method: &str) -> Marker {
     match method {
         "radartrack" => Marker::Circle,
-        "phase-lsq" => Marker::Diamond,
+        "doppler-lsq" => Marker::Diamond,
         "doppler-argmax" => Marker::Square,
         "doppler-interp" => Marker::Triangle,
         "kellner" => Marker::Cross,

@@ -88,7 +88,7 @@ pub(crate) fn methods_section(methods: &[String]) -> String {
             "radartrack" => {
                 "the paper's phase method (segmentation, heading, phase unwrapping, kinematic quartic, mode) with its published errors corrected"
             }
-            "phase-lsq" => {
+            "doppler-lsq" => {
                 "ours: per static point the ML slow-time frequency after beamforming the 12 virtual channels, then a robust least-squares velocity fit"
             }
             "doppler-argmax" => {
@@ -100,7 +100,7 @@ pub(crate) fn methods_section(methods: &[String]) -> String {
             }
             "imu" => {
                 "strap-down integration of the co-located IMU, initialised in motion as a user would: over the first 0.5 s (≥ 3 fixes) \
-                      the velocity fixes of `phase-lsq` (else `kellner`) give the initial velocity and, by least squares against the \
+                      the velocity fixes of `doppler-lsq` (else `kellner`) give the initial velocity and, by least squares against the \
                       gyro-rotated specific-force integral, the gravity direction — no rest needed. After that window it never uses the \
                       radar again, so its error is inertial drift (tilt g·δ·t, accelerometer bias b·t, gyro bias ½·g·b·t²); frames in the \
                       window have no estimate (status `imu aligning`), which lowers its coverage"

@@ -149,7 +149,7 @@ pub(crate) fn range_azimuth_db(p: &FrontEndProduct) -> Heatmap {
     }
 }
 
-/// The labels to colour the point cloud by: RadarTrack's, else phase-lsq's, else the first
+/// The labels to colour the point cloud by: RadarTrack's, else doppler-lsq's, else the first
 /// method that segmented.
 fn pick_labels(results: &[(String, Result<Estimate, NoEstimate>)]) -> Option<&[EstLabel]> {
     let by = |name: &str| {
@@ -158,7 +158,7 @@ fn pick_labels(results: &[(String, Result<Estimate, NoEstimate>)]) -> Option<&[E
             .find(|(m, r)| m == name && r.as_ref().is_ok_and(|e| !e.diagnostics.labels.is_empty()))
             .and_then(|(_, r)| r.as_ref().ok().map(|e| e.diagnostics.labels.as_slice()))
     };
-    by("radartrack").or_else(|| by("phase-lsq")).or_else(|| {
+    by("radartrack").or_else(|| by("doppler-lsq")).or_else(|| {
         results
             .iter()
             .filter_map(|(_, r)| r.as_ref().ok())

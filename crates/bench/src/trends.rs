@@ -13,14 +13,14 @@ use crate::results::ResultRow;
 use std::fmt::Write;
 
 /// Our methods whose trends are checked: the paper's pipeline and ours.
-const OURS: [&str; 2] = ["radartrack", "phase-lsq"];
+const OURS: [&str; 2] = ["radartrack", "doppler-lsq"];
 
 /// `doppler-argmax` "cannot resolve below one bin": its sub-Doppler MAE is at least this
 /// fraction of the band's mean truth speed.
 const ORDER_OF_SPEED: f64 = 0.3;
 /// "Far below": the phase methods' sub-Doppler MAE at most this fraction of argmax's.
 const FAR_BELOW: f64 = 0.1;
-/// Target: `phase-lsq` MAE on UGV scenes without movers (m/s).
+/// Target: `doppler-lsq` MAE on UGV scenes without movers (m/s).
 const UGV_TARGET_M_S: f64 = 0.005;
 
 /// Statistics of `method` over the rows of group `group` of the table titled `title`.
@@ -212,8 +212,8 @@ pub(crate) fn render_trends(rows: &[ResultRow], meta: &RunMeta) -> String {
         line(format!("{s}.{low}"));
     }
 
-    // 4. Targets for phase-lsq.
-    let m = "phase-lsq";
+    // 4. Targets for doppler-lsq.
+    let m = "doppler-lsq";
     let ugv = stats(rows.iter().filter(|r| {
         r.method == m
             && r.platform == "ugv"
@@ -223,13 +223,13 @@ pub(crate) fn render_trends(rows: &[ResultRow], meta: &RunMeta) -> String {
     }));
     match ugv.mae_m_s {
         Some(v) => line(format!(
-            "{} — target phase-lsq MAE ≤ {} on the UGV scenes without movers (speed runs, oblique run, 3 static): {} ({}).",
+            "{} — target doppler-lsq MAE ≤ {} on the UGV scenes without movers (speed runs, oblique run, 3 static): {} ({}).",
             verdict(v <= UGV_TARGET_M_S),
             mm(UGV_TARGET_M_S),
             mm(v),
             cov(&ugv)
         )),
-        None => line("Target phase-lsq on UGV scenes: not checked (no estimate).".into()),
+        None => line("Target doppler-lsq on UGV scenes: not checked (no estimate).".into()),
     }
     let mut missed = Vec::new();
     let mut met = Vec::new();
@@ -255,10 +255,10 @@ pub(crate) fn render_trends(rows: &[ResultRow], meta: &RunMeta) -> String {
         }
     }
     if checked == 0 {
-        line("Target phase-lsq ≤ half the paper's figure: not checked (no group).".into());
+        line("Target doppler-lsq ≤ half the paper's figure: not checked (no group).".into());
     } else {
         let mut s = format!(
-            "{} — target phase-lsq MAE ≤ half the paper's figure in every Table II row and platform",
+            "{} — target doppler-lsq MAE ≤ half the paper's figure in every Table II row and platform",
             verdict(missed.is_empty())
         );
         if !met.is_empty() {
@@ -344,7 +344,7 @@ mod tests {
     #[test]
     fn a_rising_table_ii_holds_and_a_falling_row_is_named() {
         let mut r = table2("radartrack", [0.001, 0.002, 0.003, 0.004, 0.005]);
-        r.extend(table2("phase-lsq", [0.001, 0.002, 0.010, 0.004, 0.005]));
+        r.extend(table2("doppler-lsq", [0.001, 0.002, 0.010, 0.004, 0.005]));
         let txt = render_trends(&r, &meta());
         let rt = txt
             .lines()
@@ -353,7 +353,7 @@ mod tests {
         assert!(rt.contains("**holds**"), "{rt}");
         let pl = txt
             .lines()
-            .find(|l| l.contains("phase-lsq: MAE rising"))
+            .find(|l| l.contains("doppler-lsq: MAE rising"))
             .unwrap();
         assert!(pl.contains("**does not hold**"), "{pl}");
         assert!(
@@ -390,7 +390,7 @@ mod tests {
             "speed",
             "s",
             "ugv",
-            "phase-lsq",
+            "doppler-lsq",
             v,
             &[Some(1e-4), Some(-1e-4)],
         ));
@@ -400,7 +400,7 @@ mod tests {
             .find(|l| l.contains("Sub-Doppler band"))
             .unwrap();
         assert!(l.contains("**holds**"), "{l}");
-        // The same with phase-lsq on one frame of two: not established (coverage), not "holds".
+        // The same with doppler-lsq on one frame of two: not established (coverage), not "holds".
         let mut r1 = r.clone();
         r1.last_mut().unwrap().speed_m_s = None;
         let txt = render_trends(&r1, &meta());
@@ -409,13 +409,13 @@ mod tests {
             .find(|l| l.contains("Sub-Doppler band"))
             .unwrap();
         assert!(
-            l.contains("**not established**") && l.contains("phase-lsq 1/2"),
+            l.contains("**not established**") && l.contains("doppler-lsq 1/2"),
             "{l}"
         );
         // A phase method only 3× below argmax breaks it.
         let mut r2 = rows("speed", "s", "ugv", "doppler-argmax", v, &[Some(0.015)]);
         r2.extend(rows("speed", "s", "ugv", "radartrack", v, &[Some(0.005)]));
-        r2.extend(rows("speed", "s", "ugv", "phase-lsq", v, &[Some(1e-4)]));
+        r2.extend(rows("speed", "s", "ugv", "doppler-lsq", v, &[Some(1e-4)]));
         let txt = render_trends(&r2, &meta());
         let l = txt
             .lines()

@@ -41,7 +41,7 @@ fn imu_on(name: &str) -> (usize, usize, f64, f64) {
 }
 
 #[test]
-#[ignore = "open (#11, estimator): the imu is right (MAE 2.0 mm/s, max 3.4 mm/s on the frames it estimates) but aligns only at frame 6, so 4/10 frames: its radar aids phase-lsq and kellner refuse frames 2-5 at 4.2 m/s by the residual test (chi2/dof 13-244 > 11.2 with sigma_sys = 1 mm/s; residuals of several mm/s, model error that grows with speed), leaving fixes at frames 0, 1 and 6 only"]
+#[ignore = "open (#11, estimator): the imu is right (MAE 2.0 mm/s, max 3.4 mm/s on the frames it estimates) but aligns only at frame 6, so 4/10 frames: its radar aids doppler-lsq and kellner refuse frames 2-5 at 4.2 m/s by the residual test (chi2/dof 13-244 > 11.2 with sigma_sys = 1 mm/s; residuals of several mm/s, model error that grows with speed), leaving fixes at frames 0, 1 and 6 only"]
 fn imu_tracks_a_ugv_already_at_4_2_m_s() {
     let (frames, est, mae, max) = imu_on("stress_near_vmax");
     assert!(est >= frames / 2, "{est}/{frames}");

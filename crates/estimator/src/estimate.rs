@@ -331,7 +331,7 @@ fn residual_text(chi2: Option<f64>, limit: Option<f64>) -> String {
 
 /// A speed estimator. Implementations never panic and never return NaN.
 pub trait SpeedEstimator: Send {
-    /// The registry name (`radartrack`, `phase-lsq`, …).
+    /// The registry name (`radartrack`, `doppler-lsq`, …).
     fn name(&self) -> &'static str;
     /// Estimate the ego speed of one frame.
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate>;

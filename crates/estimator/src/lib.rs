@@ -39,5 +39,6 @@ pub use frontend::{
 pub use methods::imu::{ImuInit, ImuIntegration};
 pub use pipeline::{FrameOutcome, FramePipeline, MethodOutcome};
 pub use registry::{
-    METHOD_NAMES, MethodListError, UnknownMethod, make_estimator, parse_method_list,
+    METHOD_NAMES, MethodListError, RENAMED_METHODS, UnknownMethod, make_estimator,
+    parse_method_list,
 };

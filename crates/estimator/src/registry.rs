@@ -10,12 +10,31 @@ pub const METHOD_NAMES: &[&str] = &[
     "doppler-interp",
     "kellner",
     "imu",
-    "phase-lsq",
+    "doppler-lsq",
 ];
+
+/// Names that were methods once, with the name each goes by now (an old script gets told, not
+/// just refused). `phase-lsq` fitted the sub-bin slow-time (Doppler) frequency of each point
+/// within one frame; it never tracked phase across frames, so its name said the wrong
+/// observable.
+pub const RENAMED_METHODS: &[(&str, &str)] = &[("phase-lsq", "doppler-lsq")];
+
+/// The name a renamed method goes by now ([`RENAMED_METHODS`]).
+fn renamed(name: &str) -> Option<&'static str> {
+    RENAMED_METHODS
+        .iter()
+        .find(|(old, _)| *old == name)
+        .map(|(_, new)| *new)
+}
+
+/// ", renamed to 'new'" for a renamed name, else nothing.
+fn rename_hint(name: &str) -> String {
+    renamed(name).map_or_else(String::new, |n| format!("; renamed to '{n}'"))
+}
 
 /// A method name that is not in [`METHOD_NAMES`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown method '{name}' (known: {known})")]
+#[error("unknown method '{name}'{hint} (known: {known})", hint = rename_hint(name))]
 pub struct UnknownMethod {
     /// The name asked for.
     pub name: String,
@@ -29,7 +48,7 @@ pub struct UnknownMethod {
 pub fn make_estimator(name: &str, seed: u64) -> Result<Box<dyn SpeedEstimator>, UnknownMethod> {
     match name {
         "radartrack" => Ok(Box::new(crate::methods::radartrack::RadarTrack::default())),
-        "phase-lsq" => Ok(Box::new(crate::methods::phase_lsq::PhaseLsq::default())),
+        "doppler-lsq" => Ok(Box::new(crate::methods::doppler_lsq::DopplerLsq::default())),
         "kellner" => Ok(Box::new(crate::methods::kellner::Kellner::new(seed))),
         "imu" => Ok(Box::new(crate::methods::imu::ImuIntegration::radar_aided(
             seed,
@@ -47,7 +66,7 @@ pub fn make_estimator(name: &str, seed: u64) -> Result<Box<dyn SpeedEstimator>, 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum MethodListError {
     /// A name that is not in [`METHOD_NAMES`].
-    #[error("unknown method '{0}' (known: {known}, all)", known = METHOD_NAMES.join(", "))]
+    #[error("unknown method '{0}'{hint} (known: {known}, all)", hint = rename_hint(.0), known = METHOD_NAMES.join(", "))]
     Unknown(String),
     /// Nothing but separators.
     #[error("no method given")]
@@ -108,5 +127,13 @@ mod tests {
                 METHOD_NAMES.join(", ")
             )
         );
+        // A renamed method is refused with its new name, by the list and by the factory.
+        let e = parse_method_list(["phase-lsq"]).unwrap_err().to_string();
+        assert!(e.starts_with("unknown method 'phase-lsq'; renamed to 'doppler-lsq' (known: "));
+        let e = make_estimator("phase-lsq", 1).err().unwrap().to_string();
+        assert!(e.contains("renamed to 'doppler-lsq'"), "{e}");
+        for (old, new) in RENAMED_METHODS {
+            assert!(!METHOD_NAMES.contains(old) && METHOD_NAMES.contains(new));
+        }
     }
 }

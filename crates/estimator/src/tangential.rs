@@ -1,4 +1,4 @@
-//! Tangential consistency of an exactly determined fit (used by `phase-lsq`).
+//! Tangential consistency of an exactly determined fit (used by `doppler-lsq`).
 //!
 //! Radial velocities alone cannot verify a fit with as many points as unknowns: two points
 //! always fit *some* planar velocity. Their azimuths can. A static point at radar-frame

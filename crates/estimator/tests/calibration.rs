@@ -11,7 +11,7 @@
 //! interference error the noise bound does not contain. Asserted, per SNR and method:
 //! - no method whose mean error is not a bias (|mean| ≤ 0.1·RMS CRB or within 3 standard errors)
 //!   has RMSE below 0.9 × the RMS of its per-frame CRB (`crb::frame_crb`, the bench's bound);
-//! - `phase-lsq` and `doppler-interp`: RMSE/CRB in [1.0, 1.5];
+//! - `doppler-lsq` and `doppler-interp`: RMSE/CRB in [1.0, 1.5];
 //! - 2σ coverage of `Estimate::sigma_speed_m_s` in [90 %, 98 %] for every radar method.
 //!
 //! Sample size: with 200 frames the RMSE ratio's sampling error is ≈ 1/√400 = 5 %, and a 95.4 %
@@ -36,7 +36,7 @@ const RADAR_METHODS: [&str; 5] = [
     "doppler-argmax",
     "doppler-interp",
     "kellner",
-    "phase-lsq",
+    "doppler-lsq",
 ];
 const FRAMES: u64 = 200;
 /// Amplitude of every point per ADC sample in the clean scene (counts).
@@ -218,7 +218,7 @@ fn check(label: &str, tallies: &[Tally], ratio_checks: bool, full: bool) -> Vec<
             );
         }
         if ratio_checks
-            && matches!(*m, "phase-lsq" | "doppler-interp")
+            && matches!(*m, "doppler-lsq" | "doppler-interp")
             && !(1.0..=1.5).contains(&ratio)
         {
             fail(

@@ -1,4 +1,4 @@
-//! Noise-free closed loops on the paper's configuration: `radartrack`, `phase-lsq` and
+//! Noise-free closed loops on the paper's configuration: `radartrack`, `doppler-lsq` and
 //! `doppler-argmax` on scenes synthesised by `egoradar-signal` (noiseless) and, as an
 //! independent oracle, by the tests' own analytic generator (`common::synth_frame`); and
 //! radartrack's mean error near zero speed (the signed per-chirp samples).
@@ -90,21 +90,21 @@ fn radartrack_three_points_30deg_heading_within_1mm_s() {
 }
 
 #[test]
-fn phase_lsq_two_points_known_heading_within_1mm_s() {
+fn doppler_lsq_two_points_known_heading_within_1mm_s() {
     for az in [0.0, 30.0] {
-        for (v, err) in one_point_errors("phase-lsq", az) {
+        for (v, err) in one_point_errors("doppler-lsq", az) {
             assert!(
                 err.abs() < 1e-3,
-                "phase-lsq az {az}° v {v}: error {err:+.2e} m/s"
+                "doppler-lsq az {az}° v {v}: error {err:+.2e} m/s"
             );
         }
     }
 }
 
 #[test]
-fn phase_lsq_three_points_speed_and_heading() {
+fn doppler_lsq_three_points_speed_and_heading() {
     let cfg = paper_cfg();
-    let mut est = make_estimator("phase-lsq", 7).unwrap();
+    let mut est = make_estimator("doppler-lsq", 7).unwrap();
     for &v in &SPEEDS {
         for frame in frames(&cfg, &three_point_scene(v)) {
             let e = est

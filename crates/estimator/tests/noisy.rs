@@ -1,4 +1,4 @@
-//! Noisy closed loop: `phase-lsq` against the Cramér–Rao bound at 20 dB per-chirp SNR.
+//! Noisy closed loop: `doppler-lsq` against the Cramér–Rao bound at 20 dB per-chirp SNR.
 //!
 //! Smaller configuration with the paper's physics (64 loops, 128 samples; see
 //! `common::small_cfg`) so 200 frames run in about a second. Per-chirp SNR is the matched-filter
@@ -17,7 +17,7 @@ use egoradar_estimator::{
 };
 
 #[test]
-fn phase_lsq_rmse_within_twice_the_crb_at_20_db() {
+fn doppler_lsq_rmse_within_twice_the_crb_at_20_db() {
     let cfg = small_cfg();
     let amp = 50.0;
     let targets = vec![
@@ -57,7 +57,7 @@ fn phase_lsq_rmse_within_twice_the_crb_at_20_db() {
         .collect();
     let v = [scene.radar_v.x, scene.radar_v.y, scene.radar_v.z];
     let crb = speed_crb_m_s(&pts, v, VelocityModel::Planar).unwrap();
-    let mut est = make_estimator("phase-lsq", 1).unwrap();
+    let mut est = make_estimator("doppler-lsq", 1).unwrap();
     let mut se = 0.0;
     let n = 200;
     for seed in 0..n {
@@ -70,7 +70,7 @@ fn phase_lsq_rmse_within_twice_the_crb_at_20_db() {
     }
     let rmse = (se / n as f64).sqrt();
     let ratio = rmse / crb;
-    eprintln!("phase-lsq 20 dB: RMSE {rmse:.3e} m/s, CRB {crb:.3e} m/s, ratio {ratio:.2}");
+    eprintln!("doppler-lsq 20 dB: RMSE {rmse:.3e} m/s, CRB {crb:.3e} m/s, ratio {ratio:.2}");
     assert!(
         ratio <= 2.0,
         "RMSE/CRB = {ratio:.2} (RMSE {rmse:.3e}, CRB {crb:.3e})"

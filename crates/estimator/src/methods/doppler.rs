@@ -155,5 +155,5 @@ impl SpeedEstimator for DopplerBaseline {
     }
 }
 
-/// Elevation spread from which v_z is fitted (rad; 10°, as `phase-lsq` and `kellner`).
+/// Elevation spread from which v_z is fitted (rad; 10°, as `doppler-lsq` and `kellner`).
 pub(crate) const MIN_ELEVATION_SPREAD_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;

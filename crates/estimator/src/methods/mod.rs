@@ -1,9 +1,9 @@
 //! The speed estimators behind [`crate::SpeedEstimator`], and what they share.
 
 pub(crate) mod doppler;
+pub(crate) mod doppler_lsq;
 pub(crate) mod imu;
 pub(crate) mod kellner;
-pub(crate) mod phase_lsq;
 pub(crate) mod radartrack;
 
 use crate::estimate::{FrameInput, NoEstimate};

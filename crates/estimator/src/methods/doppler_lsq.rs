@@ -1,4 +1,4 @@
-//! `phase-lsq` (ours): per static point, the ML slow-time frequency after coherent combination of
+//! `doppler-lsq` (ours): per static point, the ML slow-time frequency after coherent combination of
 //! every virtual channel, then a robust weighted least-squares fit of the velocity vector.
 //!
 //! Per point (start: the front end's angle and A&M frequency):
@@ -20,6 +20,10 @@
 //!    azimuths as the previous frame shows (up to a common turn); a spread of the residuals
 //!    above `tangential_gate_rad` refuses the fit (`NoEstimate::TangentialMismatch`). Radial
 //!    velocities cannot verify an exactly determined fit; azimuth drift partly can.
+//!
+//! The name says the observable: each point's slow-time (Doppler) frequency within one frame,
+//! refined far below a bin — not its phase tracked from frame to frame. It was called
+//! `phase-lsq` until stop 13 (the old name is refused with the new one, `RENAMED_METHODS`).
 
 use super::{FrontEndCache, direction};
 use crate::crb::{PointSigma, VelocityModel, point_bound};
@@ -32,9 +36,9 @@ use crate::tangential::{PreviousPoints, azimuth_residuals, residual_spread};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// phase-lsq parameters.
+/// doppler-lsq parameters.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct PhaseLsqParams {
+pub(crate) struct DopplerLsqParams {
     /// Segmentation.
     pub segment: SegmentParams,
     /// Huber threshold on normalised residuals.
@@ -54,9 +58,9 @@ pub(crate) struct PhaseLsqParams {
     pub tangential_max_dt_s: f64,
 }
 
-impl Default for PhaseLsqParams {
+impl Default for DopplerLsqParams {
     fn default() -> Self {
-        PhaseLsqParams {
+        DopplerLsqParams {
             segment: SegmentParams::default(),
             huber_k: 1.345,
             angle_sigma_floor_rad: 0.05f64.to_radians(),
@@ -68,20 +72,20 @@ impl Default for PhaseLsqParams {
     }
 }
 
-/// The phase-lsq estimator.
+/// The doppler-lsq estimator.
 #[derive(Debug)]
-pub(crate) struct PhaseLsq {
+pub(crate) struct DopplerLsq {
     /// Parameters.
-    pub params: PhaseLsqParams,
+    pub params: DopplerLsqParams,
     cache: FrontEndCache,
     prev: Option<PreviousPoints>,
     pool: ResidualPool,
 }
 
-impl Default for PhaseLsq {
+impl Default for DopplerLsq {
     fn default() -> Self {
-        PhaseLsq {
-            params: PhaseLsqParams::default(),
+        DopplerLsq {
+            params: DopplerLsqParams::default(),
             cache: FrontEndCache::new(FrontEndConfig::default()),
             prev: None,
             pool: ResidualPool::default(),
@@ -206,9 +210,9 @@ pub(crate) fn robust_velocity(
     )
 }
 
-impl SpeedEstimator for PhaseLsq {
+impl SpeedEstimator for DopplerLsq {
     fn name(&self) -> &'static str {
-        "phase-lsq"
+        "doppler-lsq"
     }
 
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate> {
