@@ -181,6 +181,14 @@ fn estimate_bad_input_is_one_line_exit_2() {
         egoradar(&["estimate", d, "--method", "nope"]),
         "unknown method 'nope'",
     );
+    check(
+        egoradar(&["estimate", d, "--method", "phase-lsq"]),
+        "renamed to 'doppler-lsq'",
+    );
+    check(
+        egoradar(&["estimate", d, "--axis-prior-deg", "NaN"]),
+        "--axis-prior-deg: NaN is not a finite angle",
+    );
     check(egoradar(&["estimate", "/nonexistent/capture"]), "radar.cfg");
     // A truncated .bin under --strict names the file (without it: a warning, convert.rs).
     let bin = tmp.path().join("adc_data.bin");

@@ -47,6 +47,10 @@ pub struct RunMeta {
     /// for a merge of all n shards. `bench merge` refuses an incomplete set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<(usize, usize)>,
+    /// The motion prior the methods were given (`--prior`, [`crate::PLATFORM_PRIOR_TEXT`]);
+    /// absent when none was, and in outputs written before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prior: Option<String>,
 }
 
 /// One scene's velocity axis (m/s): `bin = λ_eff/(2·N_loops·T)`, `v_max = λ_eff/(4T)`, T the
@@ -262,6 +266,9 @@ pub(crate) fn render_report(rows: &[ResultRow], meta: &RunMeta) -> String {
         meta.max_frames.map_or("none".into(), |s| s.to_string()),
         meta.detector,
     ));
+    if let Some(p) = &meta.prior {
+        out.push_str(&format!("Prior given to the methods: {p}.\n\n"));
+    }
     let paper = crate::prose::has_paper_scenes(rows);
     out.push_str(&crate::prose::intro(paper, rows));
     out.push_str(&crate::prose::methods_section(&ms));
@@ -613,6 +620,7 @@ mod tests {
             detector: "CA-CFAR".into(),
             v_max_m_s: Some(4.0),
             shard: None,
+            prior: None,
         };
         // 0.045 m/s is above the fine radar's bin and below the coarse one's.
         let rows = vec![speed_row("fine", 0.045), speed_row("coarse", 0.045)];

@@ -9,9 +9,10 @@ use crate::results::{ResultRow, sort_rows};
 use crate::suite::SuiteEntry;
 use egoradar_estimator::frame_crb;
 use egoradar_estimator::{
-    FramePipeline, FrontEndConfig, NoEstimate, UnknownMethod, make_estimator,
+    FramePipeline, FrontEndConfig, MotionPrior, NoEstimate, UnknownMethod, make_estimator,
 };
 use egoradar_radar::{AdcFrame, FrameShape, ImuSample, RadarConfig};
+use egoradar_scene::spec::PlatformKind;
 use egoradar_scene::{Scene, SceneError, SimWorld};
 use egoradar_signal::{SignalError, Synthesizer};
 use egoradar_viz::VizError;
@@ -33,6 +34,24 @@ pub struct RunOptions {
     pub front_end: FrontEndConfig,
     /// Methods supplied by an embedding program, run after the built-ins on every frame.
     pub in_process: Vec<InProcess>,
+    /// Give each UGV scene's methods the platform's axis prior ([`platform_prior`]).
+    pub platform_prior: bool,
+}
+
+/// The words for [`RunOptions::platform_prior`] in the report and `run.json`.
+pub const PLATFORM_PRIOR_TEXT: &str = "platform (a UGV's travel lies along its body x axis, forward or reversing: \
+     the axis at the mount's yaw in the radar frame; UAV and handheld: none)";
+
+/// What a user knows of a scene's platform, never its motion: a UGV (wheeled, no side slip)
+/// travels along its body x axis, which the radar sees at azimuth α = the mount's yaw (the
+/// boresight turned toward the platform's left by ψ puts the body's forward axis at +ψ, toward
+/// +x). `None` for other platforms, and for a mount pitched or rolled (the axis then leaves
+/// the radar's x–y plane, where the known-heading model lives).
+pub fn platform_prior(scene: &Scene) -> Option<MotionPrior> {
+    let p = &scene.spec.platform;
+    let m = &p.mount;
+    (p.kind == PlatformKind::Ugv && m.pitch_deg == 0.0 && m.roll_deg == 0.0)
+        .then(|| MotionPrior::Axis(m.yaw_deg.to_radians()))
 }
 
 /// A speed estimator outside the registry that runs in-process beside the built-ins: the
@@ -297,6 +316,11 @@ pub(crate) fn run_world(
     let mut pipeline = FramePipeline::new(&cfg, opts.front_end.clone(), estimators)
         .map_err(|e| fail(FailureCause::FrontEnd(e)))?;
     let frames = frame_count(world, opts.max_frames);
+    let prior = if opts.platform_prior {
+        platform_prior(scene)
+    } else {
+        None
+    };
     on_event(Progress::SceneStarted { frames });
     let mut recorder = match &opts.rerun_dir {
         Some(dir) => {
@@ -336,7 +360,7 @@ pub(crate) fn run_world(
                 })
             })?;
         clipped += stats.clipped_samples;
-        let out = pipeline.run(&frame, &cfg, &imu, None);
+        let out = pipeline.run(&frame, &cfg, &imu, prior);
         let product = &out.product;
         // The estimand: the frame-mean velocity (scene::FrameVelocity), 3-D, radar frame.
         let truth = world.frame_velocity(f);

@@ -79,6 +79,8 @@ pub struct RunPlan {
     pub detector: String,
     /// `(i, n)` for shard i of n.
     pub shard: Option<(usize, usize)>,
+    /// The motion prior given to the methods, in words (`None`: none).
+    pub prior: Option<String>,
 }
 
 impl SuiteCheck {
@@ -103,6 +105,7 @@ impl SuiteCheck {
             detector: plan.detector.clone(),
             v_max_m_s: self.first_axis.map(|a| a.v_max_m_s),
             shard: plan.shard,
+            prior: plan.prior.clone(),
         }
     }
 }

@@ -291,6 +291,7 @@ mod tests {
             detector: "CA-CFAR".into(),
             v_max_m_s: None,
             shard: None,
+            prior: None,
         }
     }
 

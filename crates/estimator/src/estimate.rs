@@ -27,6 +27,29 @@ pub struct FrameInput<'a> {
     /// platform's direction of travel is known (e.g. a UGV driving straight). One static point
     /// cannot give a heading; with a prior it gives the speed.
     pub heading_prior_rad: Option<f64>,
+    /// The prior is an axis, not a direction: the velocity lies along `heading_prior_rad` or
+    /// against it ([`MotionPrior::Axis`], a non-holonomic platform that may reverse).
+    pub heading_prior_is_axis: bool,
+}
+
+/// What a user knows of the direction of the radar's velocity (radar frame, rad from boresight
+/// toward +x), from the platform, never from truth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MotionPrior {
+    /// The velocity points along α (a platform known to move forward along it).
+    Heading(f64),
+    /// The velocity lies along α or α + π: a non-holonomic platform (wheeled, no side slip)
+    /// whose body x axis is at α in the radar frame (the mount's yaw), forward or reversing.
+    Axis(f64),
+}
+
+impl MotionPrior {
+    /// The prior's angle α (rad).
+    pub fn angle_rad(&self) -> f64 {
+        match *self {
+            MotionPrior::Heading(a) | MotionPrior::Axis(a) => a,
+        }
+    }
 }
 
 impl<'a> FrameInput<'a> {
@@ -39,6 +62,7 @@ impl<'a> FrameInput<'a> {
             imu: &[],
             front: None,
             heading_prior_rad: None,
+            heading_prior_is_axis: false,
         }
     }
     /// With a shared front-end product.
@@ -54,6 +78,13 @@ impl<'a> FrameInput<'a> {
     /// With a known heading (rad).
     pub fn with_heading_prior(mut self, heading_rad: Option<f64>) -> Self {
         self.heading_prior_rad = heading_rad;
+        self.heading_prior_is_axis = false;
+        self
+    }
+    /// With a motion prior (a heading, or an axis travelled either way), or none.
+    pub fn with_motion_prior(mut self, prior: Option<MotionPrior>) -> Self {
+        self.heading_prior_rad = prior.map(|p| p.angle_rad());
+        self.heading_prior_is_axis = matches!(prior, Some(MotionPrior::Axis(_)));
         self
     }
 }

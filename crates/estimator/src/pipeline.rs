@@ -8,7 +8,7 @@
 //! does not skip the methods: each one is still called (one that needs detections then runs the
 //! front end itself and meets the same reason; the IMU keeps integrating).
 
-use crate::estimate::{Estimate, FrameInput, NoEstimate, SpeedEstimator};
+use crate::estimate::{Estimate, FrameInput, MotionPrior, NoEstimate, SpeedEstimator};
 use crate::frontend::{FrontEnd, FrontEndConfig, FrontEndProduct};
 use egoradar_radar::{AdcFrame, ImuSample, RadarConfig};
 use std::time::Instant;
@@ -70,13 +70,14 @@ impl FramePipeline {
         frame: &AdcFrame,
         cfg: &RadarConfig,
         imu: &[ImuSample],
-        heading_prior_rad: Option<f64>,
+        prior: Option<MotionPrior>,
     ) -> FrameOutcome {
+        let heading_prior_rad = prior.map(|p| p.angle_rad());
         let t_front = Instant::now();
         let product = self.front.process(frame);
         let front_s = t_front.elapsed().as_secs_f64();
         let mut input = FrameInput::new(frame, cfg)
-            .with_heading_prior(heading_prior_rad)
+            .with_motion_prior(prior)
             .with_imu(crate::methods::imu::imu_up_to_frame_end(
                 cfg,
                 frame.index,

@@ -195,6 +195,7 @@ pub(crate) fn bench<'py>(
         methods: all_methods,
         detector: detector_name(&fe.cfar.kind),
         shard: None,
+        prior: None,
     };
     let opts = RunOptions {
         methods: builtins,

@@ -98,7 +98,15 @@ fn run(
 ) -> Vec<Outcome> {
     let mut out = Vec::new();
     for frame in frames {
-        for m in pipeline.run(frame, cfg, imu, prior_rad).methods {
+        for m in pipeline
+            .run(
+                frame,
+                cfg,
+                imu,
+                prior_rad.map(egoradar_estimator::MotionPrior::Heading),
+            )
+            .methods
+        {
             out.push(Outcome {
                 frame: frame.index,
                 method: m.method,

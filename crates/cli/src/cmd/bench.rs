@@ -46,6 +46,15 @@ pub enum BenchCmd {
     },
 }
 
+/// `--prior`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PriorArg {
+    /// No prior.
+    None,
+    /// The platform's axis prior (UGV).
+    Platform,
+}
+
 /// Arguments of a bench run.
 #[derive(Args)]
 pub struct RunArgs {
@@ -69,6 +78,11 @@ pub struct RunArgs {
     /// Run only shard i of n (`i/n`, 0-based), a deterministic subset of the scenes.
     #[arg(long)]
     pub shard: Option<String>,
+    /// What the methods are told of the platform: `none` (the paper's setting), or `platform`
+    /// (a UGV's travel lies along its body x axis, forward or reversing, at the mount's yaw in
+    /// the radar frame; UAV and handheld scenes get no prior).
+    #[arg(long, value_enum, default_value_t = PriorArg::None)]
+    pub prior: PriorArg,
     /// External estimator `NAME=COMMAND` (repeatable). Run once per scene as
     /// `sh -c 'COMMAND "$1"' NAME DIR` on a capture directory DIR holding only adc_data.bin,
     /// radar.cfg and imu.csv (also in $EGORADAR_CAPTURE_DIR); it prints CSV
@@ -170,6 +184,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         methods: all_methods.clone(),
         detector: egoradar_bench::detector_name(&r.cfar.front_end().cfar.kind),
         shard: shard_spec,
+        prior: (r.prior == PriorArg::Platform)
+            .then(|| egoradar_bench::PLATFORM_PRIOR_TEXT.to_string()),
     };
     let pre_meta = check.meta(&plan, Vec::new(), Vec::new());
     // The limits file and the baseline are checked before anything runs.
@@ -198,6 +214,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         max_frames: r.frames,
         rerun_dir: r.rerun.clone(),
         front_end: r.cfar.front_end(),
+        platform_prior: r.prior == PriorArg::Platform,
         ..Default::default()
     };
     // The total is known before anything runs: every scene's frames × the built-in methods,

@@ -14,7 +14,7 @@ use crate::fail::bad_input;
 use anyhow::Context;
 use clap::Args;
 use egoradar_bench::{MAX_SIDECAR_BYTES, RunRecorder, StagedCapture, TruthRow, read_truth_csv};
-use egoradar_estimator::{FramePipeline, SpeedEstimator, make_estimator};
+use egoradar_estimator::{FramePipeline, MotionPrior, SpeedEstimator, make_estimator};
 use egoradar_radar::read_imu_csv;
 use egoradar_radar::{
     AdcFrame, BinLayout, BinReader, ImuSample, OffsetBinaryCheck, PacketFrames, RadarConfig,
@@ -59,8 +59,12 @@ pub struct EstimateArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Known heading of the platform's travel (degrees from boresight toward +x).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "axis_prior_deg")]
     heading_prior_deg: Option<f64>,
+    /// Known axis of a non-holonomic platform's travel, forward or reversing (degrees from
+    /// boresight toward +x: a UGV's body x axis in the radar frame, i.e. the mount's yaw).
+    #[arg(long)]
+    axis_prior_deg: Option<f64>,
     /// Seed of the randomised methods (kellner).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -334,7 +338,21 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     // The header goes out with the first frame, so that a capture refused at its first frame
     // leaves stdout empty.
     let mut frames_read = 0u64;
-    let prior = a.heading_prior_deg.map(f64::to_radians);
+    for (flag, x) in [
+        ("--heading-prior-deg", a.heading_prior_deg),
+        ("--axis-prior-deg", a.axis_prior_deg),
+    ] {
+        if let Some(x) = x
+            && !x.is_finite()
+        {
+            return Err(bad_input(format!("{flag}: {x} is not a finite angle")));
+        }
+    }
+    let prior = match (a.heading_prior_deg, a.axis_prior_deg) {
+        (Some(h), _) => Some(MotionPrior::Heading(h.to_radians())),
+        (None, Some(x)) => Some(MotionPrior::Axis(x.to_radians())),
+        (None, None) => None,
+    };
     // (sum of |error|, frames with an estimate and truth, frames)
     let mut err: Vec<(f64, usize, usize)> = vec![(0.0, 0, 0); methods.len()];
     while let Some(frame) = frames.next_frame(&cfg) {

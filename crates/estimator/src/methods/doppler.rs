@@ -138,7 +138,8 @@ impl SpeedEstimator for DopplerBaseline {
             self.pool.widen(&mut fit);
         }
         let v = fit.velocity_m_s;
-        let (speed, alpha) = super::speed_and_heading(v, model, &p.timing)?;
+        let (speed, alpha) =
+            super::speed_and_heading(v, model, input.heading_prior_is_axis, &p.timing)?;
         let vel = fit.velocity();
         Ok(Estimate {
             speed_m_s: speed,

@@ -254,7 +254,8 @@ impl SpeedEstimator for DopplerLsq {
                 });
             }
         }
-        let (speed, heading) = super::speed_and_heading(v, model, &p.timing)?;
+        let (speed, heading) =
+            super::speed_and_heading(v, model, input.heading_prior_is_axis, &p.timing)?;
         let vel = fit.velocity();
         Ok(Estimate {
             speed_m_s: speed,

@@ -67,11 +67,12 @@ pub(crate) fn direction(az: f64, el: f64) -> [f64; 3] {
 pub(crate) fn speed_and_heading(
     v: [f64; 3],
     model: crate::crb::VelocityModel,
+    axis: bool,
     timing: &crate::frontend::Timing,
 ) -> Result<(f64, f64), NoEstimate> {
     let (speed, heading) = match model {
         crate::crb::VelocityModel::KnownHeading(a) => {
-            resolve_signed(v[0] * a.sin() + v[1] * a.cos(), a, Some(a), timing)?
+            resolve_signed(v[0] * a.sin() + v[1] * a.cos(), a, Some(a), axis, timing)?
         }
         _ => (
             (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(),
@@ -84,11 +85,13 @@ pub(crate) fn speed_and_heading(
 
 /// Turn a signed speed `s` along heading `alpha` into (speed ≥ 0, heading). A negative `s`
 /// means motion along `alpha + π`; against a heading prior, more than one Doppler bin of it
-/// contradicts the prior (typically a folded Doppler) and is refused.
+/// contradicts the prior (typically a folded Doppler) and is refused — unless the prior is an
+/// axis (`axis`, [`crate::MotionPrior::Axis`]), along which either sign is motion.
 pub(crate) fn resolve_signed(
     s: f64,
     alpha: f64,
     prior: Option<f64>,
+    axis: bool,
     timing: &crate::frontend::Timing,
 ) -> Result<(f64, f64), NoEstimate> {
     if !s.is_finite() || !alpha.is_finite() {
@@ -100,8 +103,39 @@ pub(crate) fn resolve_signed(
     if s >= 0.0 {
         return Ok((s, alpha));
     }
-    if prior.is_some() && -s > timing.velocity_bin_m_s {
+    if prior.is_some() && !axis && -s > timing.velocity_bin_m_s {
         return Err(NoEstimate::AgainstHeadingPrior { speed_m_s: s });
     }
     Ok((-s, crate::segment::wrap_pi(alpha + std::f64::consts::PI)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn timing() -> crate::frontend::Timing {
+        let cfg: egoradar_radar::RadarConfig =
+            include_str!("../../../../scenes/radar/iwr1843_radartrack.cfg")
+                .parse()
+                .unwrap();
+        crate::frontend::Timing::new(&cfg)
+    }
+
+    #[test]
+    fn an_axis_prior_accepts_reversing_and_a_heading_prior_refuses_it() {
+        let t = timing();
+        let a = 0.3;
+        // Forward along the prior: the same answer for both kinds.
+        assert_eq!(resolve_signed(0.2, a, Some(a), false, &t), Ok((0.2, a)));
+        assert_eq!(resolve_signed(0.2, a, Some(a), true, &t), Ok((0.2, a)));
+        // Reversing at 0.3 m/s (several Doppler bins): against a heading it is refused, along
+        // an axis it is motion at α + π.
+        assert!(matches!(
+            resolve_signed(-0.3, a, Some(a), false, &t),
+            Err(NoEstimate::AgainstHeadingPrior { .. })
+        ));
+        let (s, h) = resolve_signed(-0.3, a, Some(a), true, &t).unwrap();
+        assert_eq!(s, 0.3);
+        assert!((h - (a - std::f64::consts::PI)).abs() < 1e-12, "{h}");
+    }
 }

@@ -289,8 +289,13 @@ impl SpeedEstimator for RadarTrack {
         let hi = percentile(&samples, 99.0).unwrap_or(mode) + 4.0 * h;
         diag.roots_histogram = Some(histogram(&samples, lo, hi, 64));
         diag.mode_bandwidth_m_s = Some(h);
-        let (speed, alpha) =
-            super::resolve_signed(mode, alpha, input.heading_prior_rad, &p.timing)?;
+        let (speed, alpha) = super::resolve_signed(
+            mode,
+            alpha,
+            input.heading_prior_rad,
+            input.heading_prior_is_axis,
+            &p.timing,
+        )?;
         check_aliasing(speed, p.timing.max_velocity_m_s)?;
         // 8. Uncertainty, never below the CRB of the speed along the heading.
         let crb = {

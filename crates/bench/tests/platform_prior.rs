@@ -1,0 +1,54 @@
+//! `--prior platform`: what a UGV's user knows (its wheel axis at the mount's yaw) and nothing
+//! for other platforms; with it a scene of two static corners and a crossing car, which has no
+//! redundant point for a planar fit, is estimated — and a reversing UGV is not refused.
+
+use egoradar_bench::{RunOptions, embedded_suite, load_scene, platform_prior, run_scene};
+use egoradar_estimator::MotionPrior;
+
+fn entry(name: &str) -> egoradar_bench::SuiteEntry {
+    embedded_suite()
+        .into_iter()
+        .find(|e| e.name == name)
+        .unwrap()
+}
+
+#[test]
+fn a_ugv_gets_its_mount_axis_and_other_platforms_nothing() {
+    let oblique = load_scene(&entry("platform_ugv_oblique_30deg")).unwrap();
+    match platform_prior(&oblique) {
+        Some(MotionPrior::Axis(a)) => assert!((a - 30f64.to_radians()).abs() < 1e-12),
+        other => panic!("{other:?}"),
+    }
+    for s in ["platform_uav_0p21", "platform_handheld_0p35"] {
+        assert_eq!(platform_prior(&load_scene(&entry(s)).unwrap()), None, "{s}");
+    }
+}
+
+/// (frames estimated, MAE m/s) of `method` on embedded scene `name`.
+fn run(name: &str, method: &str, prior: bool) -> (usize, usize, f64) {
+    let opts = RunOptions {
+        methods: vec![method.into()],
+        platform_prior: prior,
+        ..Default::default()
+    };
+    let r = run_scene(&entry(name), &opts, &|_| {}).unwrap();
+    let errs: Vec<f64> = r
+        .rows
+        .iter()
+        .filter_map(|r| r.estimand_abs_error_m_s())
+        .collect();
+    let mae = errs.iter().sum::<f64>() / errs.len().max(1) as f64;
+    (r.rows.len(), errs.len(), mae)
+}
+
+#[test]
+fn the_axis_prior_estimates_two_static_points_among_a_mover_and_a_reversing_ugv() {
+    // Without the prior every frame of two static points is underdetermined (2 for 2 unknowns).
+    let (n, k, _) = run("refl_2static_1dynamic", "doppler-interp", false);
+    assert!(k <= 1, "{k}/{n}");
+    let (n, k, mae) = run("refl_2static_1dynamic", "doppler-interp", true);
+    assert!(k * 10 >= n * 9 && mae < 5e-3, "{k}/{n} frames, MAE {mae}");
+    // Reversing along the axis is motion, not a contradiction of the prior.
+    let (n, k, mae) = run("stress_reverse", "doppler-lsq", true);
+    assert!(k == n && mae < 5e-3, "{k}/{n} frames, MAE {mae}");
+}
