@@ -115,7 +115,7 @@ impl Scene {
             s.max_speed_m_s = s.max_speed_m_s.max(tr.speed_m_s);
             echoes.clear();
             let paths = w.frame_paths(f);
-            w.echoes_for(paths, t, &mut echoes);
+            w.echoes_for(paths, t, 0b111, &mut echoes);
             s.max_paths_per_chirp = s.max_paths_per_chirp.max(echoes.len());
             for e in echoes.iter().filter(|e| e.bounces == 0) {
                 let vr = (e.path[0][0].rate_m_s / 2.0).abs();

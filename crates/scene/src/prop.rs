@@ -91,6 +91,12 @@ const RAY_EPS_M: f64 = 1e-4;
 
 type Kin = [Vector3<f64>; 3];
 
+/// Bit `tx` of a TX mask (bit `i` = TX`i+1`, as `EchoSource::echoes_firing`).
+#[inline]
+fn fires(tx_mask: u8, tx: usize) -> bool {
+    tx_mask & (1 << tx) != 0
+}
+
 fn leg_length(q: &Kin, a: &Kin) -> (PathLength, Vector3<f64>) {
     let d = q[0] - a[0];
     let dd = q[1] - a[1];
@@ -368,6 +374,11 @@ impl SimWorld {
             .then_some(f)
     }
 
+    /// The echo of path `p` at `t_s`, with the `path[i]` rows of the transmitters in
+    /// `tx_mask` (bit `i` = TX`i+1`) filled and the others left zero
+    /// ([`EchoSource::echoes_firing`]); TX1's leg is always computed, since it gives the
+    /// departure direction and TX-side leg of the radar equation.
+    #[allow(clippy::too_many_arguments)]
     fn echo_of(
         &self,
         p: &PathSpec,
@@ -375,6 +386,7 @@ impl SimWorld {
         tx: &[Kin; 3],
         rx: &[Kin; 4],
         rinv: &UnitQuaternion<f64>,
+        tx_mask: u8,
         out: &mut Vec<Echo>,
     ) {
         let planes = &self.objs.planes;
@@ -399,6 +411,9 @@ impl SimWorld {
                 let mut dep = Vector3::zeros();
                 let mut arr = Vector3::zeros();
                 for i in 0..3 {
+                    if i != 0 && !fires(tx_mask, i) {
+                        continue;
+                    }
                     let (l, u) = leg_length(&qt, &tx[i]);
                     tl[i] = l;
                     if i == 0 {
@@ -437,6 +452,9 @@ impl SimWorld {
                 let bounces = ltx.n + lrx.n;
                 let mut path = [[PathLength::default(); 4]; 3];
                 for (i, row) in path.iter_mut().enumerate() {
+                    if !fires(tx_mask, i) {
+                        continue;
+                    }
                     for (j, pl) in row.iter_mut().enumerate() {
                         *pl = PathLength {
                             length_m: tl[i].length_m + rl[j].length_m,
@@ -463,6 +481,9 @@ impl SimWorld {
                 let w = &planes[plane as usize];
                 let mut path = [[PathLength::default(); 4]; 3];
                 for (i, row) in path.iter_mut().enumerate() {
+                    if !fires(tx_mask, i) {
+                        continue;
+                    }
                     let img = mirror_kin(w, &tx[i]);
                     for (j, pl) in row.iter_mut().enumerate() {
                         *pl = leg_length(&img, &rx[j]).0;
@@ -489,13 +510,15 @@ impl SimWorld {
         }
     }
 
-    /// Exact lengths `|Q − p_tx| + |Q' − p_rx|` of one path at `t_s` for every (TX, RX) pair.
+    /// Exact lengths `|Q − p_tx| + |Q' − p_rx|` of one path at `t_s` for every (TX, RX) pair
+    /// of a TX in `tx_mask` (the other rows zero).
     fn lengths_of(
         &self,
         p: &PathSpec,
         t_s: f64,
         tx: &[Vector3<f64>; 3],
         rx: &[Vector3<f64>; 4],
+        tx_mask: u8,
     ) -> [[f64; 4]; 3] {
         let planes = &self.objs.planes;
         let mut out = [[0.0; 4]; 3];
@@ -513,6 +536,9 @@ impl SimWorld {
                 );
                 let rl: [f64; 4] = std::array::from_fn(|j| (qr - rx[j]).norm());
                 for (i, row) in out.iter_mut().enumerate() {
+                    if !fires(tx_mask, i) {
+                        continue;
+                    }
                     let tl = (qt - tx[i]).norm();
                     for (j, x) in row.iter_mut().enumerate() {
                         *x = tl + rl[j];
@@ -522,6 +548,9 @@ impl SimWorld {
             PathSpec::Mirror { plane } => {
                 let w = &planes[plane as usize];
                 for (i, row) in out.iter_mut().enumerate() {
+                    if !fires(tx_mask, i) {
+                        continue;
+                    }
                     let img = w.mirror_point(&tx[i]);
                     for (j, x) in row.iter_mut().enumerate() {
                         *x = (img - rx[j]).norm();
@@ -549,7 +578,17 @@ impl SimWorld {
     /// within the ramp is at most `|L'''|·T³/(72√3)`, 20× below the Taylor remainder
     /// `|L'''|·T³/6` at u = T (rotor vibration of 0.1 mm at 150 Hz, T = 53 µs: 4 nm → 0.2 nm).
     /// The analytic derivatives at t0 agree with these coefficients to O(L'''·T²).
-    pub(crate) fn echoes_for(&self, paths: &[PathSpec], t_s: f64, out: &mut Vec<Echo>) {
+    ///
+    /// Only the (TX, RX) pairs of the transmitters in `tx_mask` are computed (the other `path`
+    /// rows are zero; [`EchoSource::echoes_firing`]): a TDM-MIMO chirp fires one TX, and the
+    /// three length evaluations per pair are most of this function's work.
+    pub(crate) fn echoes_for(
+        &self,
+        paths: &[PathSpec],
+        t_s: f64,
+        tx_mask: u8,
+        out: &mut Vec<Echo>,
+    ) {
         let r = self.radar_state(t_s);
         let tx: [Kin; 3] = std::array::from_fn(|i| r.point_state(&self.geo.tx_m[i]));
         let rx: [Kin; 4] = std::array::from_fn(|j| r.point_state(&self.geo.rx_m[j]));
@@ -559,14 +598,17 @@ impl SimWorld {
         let (tx_e, rx_e) = self.antennas(t_s + ramp);
         for p in paths {
             let start = out.len();
-            self.echo_of(p, t_s, &tx, &rx, &rinv, out);
+            self.echo_of(p, t_s, &tx, &rx, &rinv, tx_mask, out);
             if out.len() == start {
                 continue;
             }
-            let lm = self.lengths_of(p, t_s + 0.5 * ramp, &tx_m, &rx_m);
-            let le = self.lengths_of(p, t_s + ramp, &tx_e, &rx_e);
+            let lm = self.lengths_of(p, t_s + 0.5 * ramp, &tx_m, &rx_m, tx_mask);
+            let le = self.lengths_of(p, t_s + ramp, &tx_e, &rx_e, tx_mask);
             let e = &mut out[start];
             for i in 0..3 {
+                if !fires(tx_mask, i) {
+                    continue;
+                }
                 for j in 0..4 {
                     let pl = &mut e.path[i][j];
                     let (l0, l1, l2) = (pl.length_m, lm[i][j], le[i][j]);
@@ -605,7 +647,7 @@ impl SimWorld {
         let mut out = Vec::with_capacity(paths.len());
         for p in paths {
             echo.clear();
-            self.echo_of(p, t_s, &tx, &rx, &rinv, &mut echo);
+            self.echo_of(p, t_s, &tx, &rx, &rinv, 0b111, &mut echo);
             let Some(e) = echo.first() else {
                 continue;
             };
@@ -646,11 +688,16 @@ impl EchoSource for SimWorld {
     /// Paths of the chirp's frame (cached per frame, see the module doc) with exact lengths at
     /// `t_ramp_s`; outside the scene's frames the path set is computed at `t_ramp_s` itself.
     fn echoes(&self, t_ramp_s: f64, out: &mut Vec<Echo>) {
+        self.echoes_firing(t_ramp_s, 0b111, out);
+    }
+
+    /// As `echoes`, with the path lengths of the transmitters in `tx_mask` only.
+    fn echoes_firing(&self, t_ramp_s: f64, tx_mask: u8, out: &mut Vec<Echo>) {
         match self.frame_of(t_ramp_s) {
-            Some(f) => self.echoes_for(self.frame_paths(f), t_ramp_s, out),
+            Some(f) => self.echoes_for(self.frame_paths(f), t_ramp_s, tx_mask, out),
             None => {
                 let paths = self.paths_at(t_ramp_s);
-                self.echoes_for(&paths, t_ramp_s, out);
+                self.echoes_for(&paths, t_ramp_s, tx_mask, out);
             }
         }
     }

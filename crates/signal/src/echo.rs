@@ -60,4 +60,22 @@ pub trait EchoSource: Sync {
     /// (seconds on the capture clock; see `RadarConfig::chirp_ramp_start_s`). Path expansions
     /// are taken about `t_ramp_s`.
     fn echoes(&self, t_ramp_s: f64, out: &mut Vec<Echo>);
+
+    /// As [`Self::echoes`], for a chirp that fires only the transmitters in `tx_mask` (bit `i`
+    /// = TX`i+1`, as the cfg's `chirpCfg` TX mask): the same echoes in the same order, with the
+    /// same values in every `path[tx]` row of a firing `tx` and in every other field, but the
+    /// rows of the transmitters that do not fire may be left at [`PathLength::default`] (zero).
+    /// TDM-MIMO fires one TX per chirp, so a source that computes path lengths per (TX, RX)
+    /// pair saves two thirds of that work; the synthesiser reads only the firing rows. The
+    /// default computes every row.
+    fn echoes_firing(&self, t_ramp_s: f64, tx_mask: u8, out: &mut Vec<Echo>) {
+        let _ = tx_mask;
+        self.echoes(t_ramp_s, out);
+    }
+}
+
+/// Bit `tx` of a TX mask (bit `i` = TX`i+1`).
+#[inline]
+pub(crate) fn fires(tx_mask: u8, tx: usize) -> bool {
+    tx_mask & (1 << tx) != 0
 }

@@ -7,7 +7,7 @@
 //! `r(t) = q(t) − p_a` with `ṙ = v` constant: `|r|' = r̂·v`, `|r|'' = (|v|² − (r̂·v)²)/|r|`.
 //! The path length `L = |q − p_tx| + |q − p_rx|` and its derivatives are sums of two legs.
 
-use crate::echo::{Echo, EchoSource, PathLength};
+use crate::echo::{Echo, EchoSource, PathLength, fires};
 use egoradar_radar::ArrayGeometry;
 use nalgebra::Vector3;
 
@@ -90,6 +90,12 @@ impl PointTargets {
 
     /// The echo of target `i` at `t_s`.
     pub fn echo(&self, i: usize, t_s: f64) -> Echo {
+        self.echo_firing(i, t_s, 0b111)
+    }
+
+    /// The echo of target `i` at `t_s` with the path rows of the transmitters in `tx_mask`
+    /// only (the others zero; [`EchoSource::echoes_firing`]).
+    pub fn echo_firing(&self, i: usize, t_s: f64, tx_mask: u8) -> Echo {
         let tg = &self.targets[i];
         let q = self.relative_position_m(i, t_s);
         let v = tg.velocity_m_s - self.radar_velocity_m_s;
@@ -100,10 +106,13 @@ impl PointTargets {
             let accel = (v.norm_squared() - rate * rate) / d;
             (d, rate, accel)
         };
-        let tx_legs = self.geometry.tx_m.map(|p| leg(&p));
         let rx_legs = self.geometry.rx_m.map(|p| leg(&p));
         let mut path = [[PathLength::default(); 4]; 3];
-        for (t, a) in tx_legs.iter().enumerate() {
+        for (t, p_tx) in self.geometry.tx_m.iter().enumerate() {
+            if !fires(tx_mask, t) {
+                continue;
+            }
+            let a = leg(p_tx);
             for (r, b) in rx_legs.iter().enumerate() {
                 path[t][r] = PathLength {
                     length_m: a.0 + b.0,
@@ -131,8 +140,12 @@ impl PointTargets {
 
 impl EchoSource for PointTargets {
     fn echoes(&self, t_ramp_s: f64, out: &mut Vec<Echo>) {
+        self.echoes_firing(t_ramp_s, 0b111, out);
+    }
+
+    fn echoes_firing(&self, t_ramp_s: f64, tx_mask: u8, out: &mut Vec<Echo>) {
         for i in 0..self.targets.len() {
-            out.push(self.echo(i, t_ramp_s));
+            out.push(self.echo_firing(i, t_ramp_s, tx_mask));
         }
     }
 }

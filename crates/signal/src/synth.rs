@@ -1,7 +1,8 @@
 //! `Synthesizer`: one frame of I/Q from an [`EchoSource`], chirp by chirp in parallel.
 //!
 //! Per chirp `(l, c)` of frame `f` (docs/PHYSICS.md §3):
-//! 1. `t_k = cfg.chirp_ramp_start_s(f, l, c)`; `source.echoes(t_k, &mut buf)`.
+//! 1. `t_k = cfg.chirp_ramp_start_s(f, l, c)`; `source.echoes_firing(t_k, tx_mask, &mut buf)`
+//!    (path lengths for the chirp's firing TX only).
 //! 2. Each echo is checked (finite, positive legs, …) and given its amplitude `A` (counts) by the
 //!    radar equation ([`crate::chain`]).
 //! 3. For every TX the chirp fires and every enabled RX, the beat signal
@@ -97,6 +98,8 @@ pub(crate) struct ChirpTiming {
     pub n_adc: usize,
     /// Transmitters fired (0 = TX1).
     pub tx: Vec<usize>,
+    /// The same as a mask (bit `i` = TX`i+1`), for [`EchoSource::echoes_firing`].
+    pub tx_mask: u8,
 }
 
 impl ChirpTiming {
@@ -193,6 +196,7 @@ impl Synthesizer {
                     n_pre,
                     n_adc,
                     tx: (0..3).filter(|i| cp.tx_mask & (1 << i) != 0).collect(),
+                    tx_mask: cp.tx_mask & 0b111,
                 }
             })
             .collect();
@@ -425,7 +429,9 @@ impl Synthesizer {
         let t = &self.timing[c];
         let t_ramp_s = self.cfg.chirp_ramp_start_s(frame, l, c);
         scr.echoes.clear();
-        source.echoes(t_ramp_s, &mut scr.echoes);
+        // Path lengths of the firing transmitters only (TDM-MIMO: one per chirp); the kernels
+        // read no other `path[tx]` row.
+        source.echoes_firing(t_ramp_s, t.tx_mask, &mut scr.echoes);
         scr.prepared.clear();
         let mut strongest = 0.0f64;
         for (i, e) in scr.echoes.iter().enumerate() {
