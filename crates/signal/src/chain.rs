@@ -9,7 +9,9 @@
 //! power gains of the TX and RX patches toward the path's departure / arrival directions, `λ` the
 //! wavelength at the centre of the sampled sweep (`RadarConfig::effective_wavelength_m`), `σ` the
 //! RCS (m²), `Γ` the product of the specular bounces' amplitude reflection coefficients, `R_t`,
-//! `R_r` the unfolded TX-side and RX-side legs (m).
+//! `R_r` the unfolded TX-side and RX-side legs (m). The synthesiser evaluates it as
+//! `A = K·sqrt(g_t·g_r·σ)·|Γ|/(R_t·R_r)` with the constant `K` computed once per configuration
+//! (`RadarEquation`, below); direction, RCS and legs stay exact per echo and chirp.
 //!
 //! ## Antenna pattern (model, not a measured table)
 //!
@@ -96,6 +98,59 @@ impl AntennaPattern {
     /// One-way power gain toward `dir` (linear).
     pub fn gain(&self, dir: &Vector3<f64>) -> f64 {
         self.peak_gain * self.relative(dir)
+    }
+}
+
+/// The radar equation of [`ReceiverChain::amplitude_counts`] with everything that does not
+/// depend on the echo computed once per configuration (the synthesiser builds it once and uses
+/// it for every echo of every chirp of every frame). With the module docs' symbols,
+///
+/// `A = FS·sqrt(P_r·G_rx/P_fs) = K · sqrt(g_t·g_r·σ) · |Γ| / (R_t·R_r)`  (counts),
+///
+/// `K = FS·sqrt(G_rx/P_fs) · G0 · λ · sqrt(P_t/(4π)³)` (counts·m; `g_t`, `g_r` the patterns
+/// relative to the peak `G0`, σ in m², `R_t`, `R_r` in m), and the pattern
+/// `g(û) = max(exp(½q_az·ln(y²/(x²+y²)) + ½q_el·ln((x²+y²)/(x²+y²+z²))), floor)` — the module
+/// docs' `cos^qa(az)·cos^qe(el)` written with squared cosines, so without `hypot` or a square
+/// root. Per echo: one `sqrt`, two `ln`, one `exp` (none of them for the TX constants), where
+/// the textbook order costs two `hypot`, two `ln`, one `exp`, two `sqrt` and two divisions.
+/// The same formula in another order: it differs from [`ReceiverChain::amplitude_counts`] by
+/// rounding only, ≤ 1e-13 relative (unit test `hoisted_radar_equation_matches_the_textbook_order`,
+/// random directions and legs; the exponents q ≈ 4 and 20 scale the `ln` rounding).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RadarEquation {
+    /// `K` (counts·m).
+    k_counts_m: f64,
+    /// `½q_az`, `½q_el`.
+    half_q_az: f64,
+    half_q_el: f64,
+    /// Pattern floor relative to the peak (linear power).
+    floor: f64,
+}
+
+impl RadarEquation {
+    /// Relative pattern `g(û)` toward `dir` (any non-zero length), as [`AntennaPattern::relative`].
+    #[inline]
+    fn relative(&self, dir: &Vector3<f64>) -> f64 {
+        let h2 = dir.x * dir.x + dir.y * dir.y;
+        let n2 = h2 + dir.z * dir.z;
+        if dir.y <= 0.0 || n2 == 0.0 {
+            return self.floor;
+        }
+        let ln_p = self.half_q_az * (dir.y * dir.y / h2).ln() + self.half_q_el * (h2 / n2).ln();
+        ln_p.exp().max(self.floor)
+    }
+
+    /// Complex amplitude of one echo per (TX, RX) pair (counts), the formula of the type docs.
+    #[inline]
+    pub(crate) fn amplitude_counts(&self, e: &Echo) -> f64 {
+        let g_t = self.relative(&e.departure_dir);
+        let g_r = if e.arrival_dir == e.departure_dir {
+            g_t
+        } else {
+            self.relative(&e.arrival_dir)
+        };
+        self.k_counts_m * (g_t * g_r * e.rcs_m2).sqrt() * e.reflection_gain.abs()
+            / (e.tx_leg_m * e.rx_leg_m)
     }
 }
 
@@ -189,9 +244,24 @@ impl ReceiverChain {
         self.full_scale_counts * (self.rx_gain / self.full_scale_w).sqrt()
     }
 
-    /// Complex amplitude of one echo per (TX, RX) pair (counts).
+    /// Complex amplitude of one echo per (TX, RX) pair (counts), `FS·sqrt(P_r·G_rx/P_fs)` in
+    /// the textbook order (the synthesiser uses the same formula hoisted, [`RadarEquation`]).
     pub fn amplitude_counts(&self, e: &Echo) -> f64 {
         self.received_power_w(e).sqrt() * self.counts_per_sqrt_w()
+    }
+
+    /// The radar equation with its per-configuration constants computed once.
+    pub(crate) fn radar_equation(&self) -> RadarEquation {
+        let four_pi = 4.0 * std::f64::consts::PI;
+        RadarEquation {
+            k_counts_m: self.counts_per_sqrt_w()
+                * self.pattern.peak_gain
+                * self.wavelength_m
+                * (self.tx_power_w / (four_pi * four_pi * four_pi)).sqrt(),
+            half_q_az: 0.5 * self.pattern.q_az,
+            half_q_el: 0.5 * self.pattern.q_el,
+            floor: self.pattern.floor,
+        }
     }
 
     /// Input-referred thermal-noise power over the complex band, `k·T0·NF·fs` (W).
@@ -203,5 +273,75 @@ impl ReceiverChain {
     pub fn noise_power_counts2(&self) -> f64 {
         let k = self.counts_per_sqrt_w();
         self.noise_power_w() * k * k
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::echo::PathLength;
+    use rand::{RngExt, SeedableRng};
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    fn echo(dep: Vector3<f64>, arr: Vector3<f64>, rcs: f64, rt: f64, rr: f64, g: f64) -> Echo {
+        Echo {
+            path: [[PathLength::default(); 4]; 3],
+            rcs_m2: rcs,
+            departure_dir: dep,
+            arrival_dir: arr,
+            tx_leg_m: rt,
+            rx_leg_m: rr,
+            reflection_gain: g,
+            phase_rad: 0.0,
+            scatterer_id: 0,
+            bounces: 0,
+        }
+    }
+
+    #[test]
+    fn hoisted_radar_equation_matches_the_textbook_order() {
+        let cfg = RadarConfig::from_file(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/radar/iwr1843_radartrack.cfg"
+        ))
+        .unwrap();
+        let chain = ReceiverChain::new(&cfg, &SignalSettings::default()).unwrap();
+        let eq = chain.radar_equation();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(17);
+        let dir = |rng: &mut Xoshiro256PlusPlus| {
+            Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-0.3..1.0),
+                rng.random_range(-1.0..1.0),
+            ) * 10f64.powf(rng.random_range(-3.0..3.0))
+        };
+        let mut worst = 0.0f64;
+        for k in 0..100_000 {
+            let d = dir(&mut rng);
+            let a = if k % 2 == 0 { d } else { dir(&mut rng) };
+            let e = echo(
+                d,
+                a,
+                10f64.powf(rng.random_range(-4.0..2.0)),
+                rng.random_range(0.05..60.0),
+                rng.random_range(0.05..60.0),
+                rng.random_range(-1.0..1.0),
+            );
+            let (want, got) = (chain.amplitude_counts(&e), eq.amplitude_counts(&e));
+            assert!(want.is_finite() && want >= 0.0, "{e:?}");
+            let rel = if want == 0.0 {
+                got
+            } else {
+                (got - want).abs() / want
+            };
+            worst = worst.max(rel);
+        }
+        assert!(worst <= 1e-13, "worst relative difference {worst:e}");
+        // The floor, behind the board and straight along x.
+        for d in [Vector3::new(0.0, -1.0, 0.0), Vector3::new(1.0, 0.0, 0.0)] {
+            let e = echo(d, d, 1.0, 3.0, 3.0, 1.0);
+            let (want, got) = (chain.amplitude_counts(&e), eq.amplitude_counts(&e));
+            assert!((got - want).abs() <= 1e-13 * want, "{want} {got}");
+        }
     }
 }

@@ -4,7 +4,8 @@
 //! 1. `t_k = cfg.chirp_ramp_start_s(f, l, c)`; `source.echoes_firing(t_k, tx_mask, &mut buf)`
 //!    (path lengths for the chirp's firing TX only).
 //! 2. Each echo is checked (finite, positive legs, …) and given its amplitude `A` (counts) by the
-//!    radar equation ([`crate::chain`]).
+//!    radar equation ([`crate::chain`]; its per-configuration constants computed once, when
+//!    the synthesiser is built).
 //! 3. For every TX the chirp fires and every enabled RX, the beat signal
 //!    `A·exp(j(2π(f0·τ + S·τ·u − S·τ²/2) + phase_rad + τ·ω_n))`, `τ = L_{tx,rx}(u)/c`, is summed
 //!    on the ADC grid `u = adcStart + n/fs` (plus the HPF pre-roll), by the exact kernel
@@ -16,7 +17,7 @@
 //! Each chirp draws from its own generator ([`crate::rng`]), so frames are bit-identical at any
 //! thread count.
 
-use crate::chain::{ReceiverChain, lin_to_db};
+use crate::chain::{RadarEquation, ReceiverChain, lin_to_db};
 use crate::echo::{Echo, EchoSource, PathLength};
 use crate::error::SignalError;
 use crate::fast;
@@ -146,6 +147,8 @@ pub struct Synthesizer {
     cfg: RadarConfig,
     settings: SignalSettings,
     chain: ReceiverChain,
+    /// The radar equation with its per-configuration constants computed once.
+    radar_eq: RadarEquation,
     shape: FrameShape,
     rx: Vec<usize>,
     timing: Vec<ChirpTiming>,
@@ -245,6 +248,7 @@ impl Synthesizer {
             iq_gain: 10f64.powf(settings.iq_gain_imbalance_db / 20.0),
             iq_sin: phi.sin(),
             iq_cos: phi.cos(),
+            radar_eq: chain.radar_equation(),
             chain,
         })
     }
@@ -279,10 +283,12 @@ impl Synthesizer {
         self.timing[c].n_pre
     }
 
-    /// Complex amplitude of `echo` per (TX, RX) pair at the ADC (counts): the radar equation.
-    /// Meaningful for a valid echo (finite fields, positive legs).
+    /// Complex amplitude of `echo` per (TX, RX) pair at the ADC (counts): the radar equation,
+    /// as the synthesis uses it (constants hoisted; within 1e-13 of
+    /// [`ReceiverChain::amplitude_counts`]). Meaningful for a valid echo (finite fields,
+    /// positive legs).
     pub fn amplitude_counts(&self, echo: &Echo) -> f64 {
-        self.chain.amplitude_counts(echo)
+        self.radar_eq.amplitude_counts(echo)
     }
 
     /// Thermal-noise power per complex sample at the ADC, `k·T0·NF·fs·G_rx` in counts² —
@@ -445,7 +451,7 @@ impl Synthesizer {
                 value,
                 reason,
             })?;
-            let amp = self.chain.amplitude_counts(e);
+            let amp = self.radar_eq.amplitude_counts(e);
             strongest = strongest.max(amp);
             scr.prepared.push(Prepared {
                 amp_counts: amp,
