@@ -348,3 +348,188 @@ proptest! {
         prop_assert!(frames * cfg.bytes_per_frame() as u64 <= len);
     }
 }
+
+/// The encoder written the straightforward way (one sample at a time, libm `fract`, the words
+/// in layout order), the oracle of `BinLayout::encode`'s one-pass version: `Ok(bytes)`, or the
+/// first refused value in sample order as `(sample index, part)`.
+fn reference_encode(layout: &BinLayout, f: &AdcFrame) -> Result<Vec<u8>, (usize, &'static str)> {
+    let (min, max) = (layout.bits.min_count(), layout.bits.max_count());
+    let word = |k: usize, part: &'static str, v: f32| -> Result<i16, (usize, &'static str)> {
+        if v.is_finite() && v.fract() == 0.0 && v >= min as f32 && v <= max as f32 {
+            Ok(v as i16)
+        } else {
+            Err((k, part))
+        }
+    };
+    let swap = layout.iq_order == egoradar_radar::IqOrder::QI;
+    let mut words: Vec<i16> = Vec::new();
+    if layout.complex {
+        let mut ab = Vec::new();
+        for (k, s) in f.data.iter().enumerate() {
+            let (i, q) = (word(k, "I", s.re)?, word(k, "Q", s.im)?);
+            ab.push(if swap { (q, i) } else { (i, q) });
+        }
+        match layout.grouping {
+            WordGrouping::LanePairs => {
+                for p in ab.chunks(2) {
+                    words.extend([p[0].0, p[1].0, p[0].1, p[1].1]);
+                }
+            }
+            WordGrouping::SampleInterleaved => {
+                for p in ab {
+                    words.extend([p.0, p.1]);
+                }
+            }
+        }
+    } else {
+        for (k, s) in f.data.iter().enumerate() {
+            if s.im != 0.0 {
+                return Err((k, "Q"));
+            }
+            words.push(word(k, "I", s.re)?);
+        }
+    }
+    Ok(words.iter().flat_map(|w| w.to_le_bytes()).collect())
+}
+
+/// The decoder written the straightforward way: samples, or the byte offset of the first word
+/// outside the bit depth.
+fn reference_decode(layout: &BinLayout, bytes: &[u8]) -> Result<Vec<Complex32>, u64> {
+    let (min, max) = (layout.bits.min_count(), layout.bits.max_count());
+    let w: Vec<i16> = words(bytes);
+    if let Some(k) = w.iter().position(|&v| (v as i32) < min || (v as i32) > max) {
+        return Err(2 * k as u64);
+    }
+    let f = |a: i16| a as f32;
+    let swap = layout.iq_order == egoradar_radar::IqOrder::QI;
+    let iq = |a: i16, b: i16| {
+        if swap {
+            Complex32::new(f(b), f(a))
+        } else {
+            Complex32::new(f(a), f(b))
+        }
+    };
+    Ok(if !layout.complex {
+        w.iter().map(|&v| Complex32::new(f(v), 0.0)).collect()
+    } else if layout.grouping == WordGrouping::LanePairs {
+        w.chunks(4)
+            .flat_map(|c| [iq(c[0], c[2]), iq(c[1], c[3])])
+            .collect()
+    } else {
+        w.chunks(2).map(|c| iq(c[0], c[1])).collect()
+    })
+}
+
+/// A sample value for the encoder oracle test: mostly integers in (and at the ends of) the
+/// bit depth's range, sometimes one the encoder must refuse.
+fn test_value(x: &mut u64, min: i32, max: i32, bad: bool) -> f32 {
+    *x = x
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    let r = *x >> 16;
+    let span = (max - min + 1) as u64;
+    if bad {
+        let bads = [
+            f32::NAN,
+            -f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            (max + 1) as f32,
+            (min - 1) as f32,
+            0.5,
+            -0.5,
+            min as f32 - 0.5,
+            max as f32 + 0.5,
+            1e10,
+            -1e10,
+            f32::MAX,
+            1e-40,
+            40000.0,
+            -32769.0,
+        ];
+        return bads[(r % bads.len() as u64) as usize];
+    }
+    match r % 8 {
+        0 => min as f32,
+        1 => max as f32,
+        2 => -0.0,
+        _ => (min + ((r >> 4) % span) as i32) as f32,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// `BinLayout::encode` and `decode` give exactly what the straightforward versions give, on
+    /// random frames of every layout: the same bytes (integers up to ±full scale, −0.0), the
+    /// same first refused sample (NaN, ±∞, one past either end of the range, fractions, huge
+    /// and subnormal values, a non-zero Q in real-only format), the same samples back and the
+    /// same offset of the first word beyond the bit depth.
+    #[test]
+    fn encode_and_decode_match_the_straightforward_versions(
+        (bits, fmt, swap, rx, n, loops, chirps) in layout_params(),
+        seed in any::<u64>(),
+        n_bad in 0usize..4,
+        interleaved in any::<bool>(),
+    ) {
+        let cfg = tiny_cfg(bits, fmt, swap, rx, n, loops, chirps, 0);
+        let mut layout = BinLayout::from_cfg(&cfg).unwrap();
+        if interleaved { layout.grouping = WordGrouping::SampleInterleaved; }
+        let sh = FrameShape::from(&cfg);
+        let (min, max) = (layout.bits.min_count(), layout.bits.max_count());
+        let mut x = seed;
+        let mut f = AdcFrame::zeros(3, sh);
+        for d in f.data.iter_mut() {
+            let re = test_value(&mut x, min, max, false);
+            let im = if fmt == 0 { 0.0 } else { test_value(&mut x, min, max, false) };
+            *d = Complex32::new(re, im);
+        }
+        for _ in 0..n_bad {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let k = ((x >> 16) % sh.len() as u64) as usize;
+            let v = test_value(&mut x, min, max, true);
+            match (fmt, x & (1 << 40) != 0) {
+                (0, true) => f.data[k].im = 1.0, // a non-zero Q in real-only format
+                (_, false) => f.data[k].re = v,
+                (_, true) => f.data[k].im = v,
+            }
+        }
+        let mut got = vec![0xAA; 5];
+        let res = layout.encode(&f, &mut got);
+        match (res, reference_encode(&layout, &f)) {
+            (Ok(()), Ok(want)) => {
+                prop_assert_eq!(&got, &want);
+                // Decoding gives the frame back (−0.0 as +0.0), as the reference decoder does.
+                let back = layout.decode(&got, 3, 0).unwrap();
+                let want_back = reference_decode(&layout, &got).unwrap();
+                prop_assert!(back.data.iter().zip(&want_back).all(|(p, q)| p.re.to_bits() == q.re.to_bits() && p.im.to_bits() == q.im.to_bits()));
+                prop_assert!(back.data.iter().zip(&f.data).all(|(p, q)| p.re == q.re && p.im == q.im));
+            }
+            (Err(BinError::BadSample { frame, loop_idx, chirp, rx, sample, part, .. }), Err((k, want_part))) => {
+                prop_assert_eq!(frame, 3);
+                prop_assert_eq!(((loop_idx * sh.chirps + chirp) * sh.rx + rx) * sh.samples + sample, k);
+                prop_assert_eq!(part, want_part);
+            }
+            (a, b) => prop_assert!(false, "encode {:?}, reference {:?}", a, b),
+        }
+        // Decoding random words (some beyond a narrower bit depth) agrees with the reference.
+        let mut bytes = vec![0u8; layout.bytes_per_frame()];
+        for b in bytes.iter_mut() {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            *b = (x >> 33) as u8;
+        }
+        if n_bad == 0 && bits < 2 {
+            // A valid frame of a narrow bit depth: sign-extend every word into range.
+            let sh_bits = 16 - layout.bits.bits();
+            for c in bytes.chunks_exact_mut(2) {
+                let v = (i16::from_le_bytes([c[0], c[1]]) << sh_bits) >> sh_bits;
+                c.copy_from_slice(&v.to_le_bytes());
+            }
+        }
+        match (layout.decode(&bytes, 0, 100), reference_decode(&layout, &bytes)) {
+            (Ok(a), Ok(b)) => prop_assert!(a.data.iter().zip(&b).all(|(p, q)| p.re.to_bits() == q.re.to_bits() && p.im.to_bits() == q.im.to_bits())),
+            (Err(BinError::WordOutOfRange { offset, .. }), Err(want)) => prop_assert_eq!(offset, 100 + want),
+            (a, b) => prop_assert!(false, "decode {:?}, reference {:?}", a.map(|f| f.data.len()), b.map(|v| v.len())),
+        }
+    }
+}
