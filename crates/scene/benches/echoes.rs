@@ -61,6 +61,15 @@ fn bench(c: &mut Criterion) {
             out.len()
         })
     });
+    // What the synthesiser asks for: path lengths for the chirp's one firing TX (TDM-MIMO).
+    c.bench_function("echoes_one_chirp_firing_tx1", |b| {
+        b.iter(|| {
+            k = (k + 1) % 182;
+            out.clear();
+            w.echoes_firing(rc.chirp_ramp_start_s(2, k, 0), 0b001, &mut out);
+            out.len()
+        })
+    });
     c.bench_function("build_scene", |b| {
         b.iter(|| scene.build().unwrap().num_frames())
     });
