@@ -3,7 +3,14 @@
 //!
 //! Every file is written under a temporary name (`.name.partial`) and renamed into place only
 //! when the whole capture succeeded, `meta.json` last: an interrupted run leaves no file that
-//! looks complete. Memory is bounded: one frame is held at a time.
+//! looks complete.
+//!
+//! Synthesis and writing overlap in a bounded pipeline: the calling thread synthesises frame
+//! k + 1 while one writer thread encodes frame k into `adc_data.bin` and writes its truth rows;
+//! frames pass through a channel of [`PIPELINE_DEPTH`] and come back for reuse, so memory is
+//! bounded (at most `PIPELINE_DEPTH + 2` frames) and the files are byte for byte those of a
+//! sequential loop. An error on either side stops both; the first error in frame order is
+//! returned and nothing is renamed into place.
 
 use egoradar_radar::{AdcFrame, BinWriter, FrameShape, write_imu_csv};
 use egoradar_scene::{Scene, SimWorld};
@@ -13,6 +20,11 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 pub(crate) use crate::truth_csv::{TRUTH_CHIRPS_CSV_HEADER, TRUTH_CSV_HEADER};
+
+/// Frames queued between synthesis and the writer thread of [`write_capture`]: two let a
+/// frame that writes slowly (a disk hiccup) not stall synthesis, and bound memory to four
+/// frames (18 MB for the paper config).
+pub(crate) const PIPELINE_DEPTH: usize = 2;
 
 /// Largest `imu.csv` or `truth.csv` a reader of a capture reads (bytes): both are read whole
 /// (≈ 60 B per IMU sample), so a larger one is refused rather than loaded.
@@ -192,7 +204,9 @@ fn finish(w: BufWriter<File>, path: &Path) -> Result<(), CaptureError> {
 }
 
 /// Simulate `frames` frames of `world` and write the capture directory `dir` (created if
-/// needed, and removed again when the capture fails and it was made here). `on_frame(frame, total)` is called after each frame is written, with the frame.
+/// needed, and removed again when the capture fails and it was made here). `on_frame(frame,
+/// total)` is called on the calling thread after each frame is written, with the frame, in
+/// frame order. Synthesis of the next frames overlaps the writing (module docs).
 pub fn write_capture(
     scene: &Scene,
     world: &SimWorld,
@@ -220,7 +234,7 @@ pub fn write_capture(
     finish(cfg_w, &p_cfg)?;
 
     let p_bin = st.tmp("adc_data.bin");
-    let mut bin = BinWriter::new(st.create("adc_data.bin")?, cfg)?;
+    let bin = BinWriter::new(st.create("adc_data.bin")?, cfg)?;
     let p_truth = st.tmp("truth.csv");
     let mut truth = st.create("truth.csv")?;
     writeln!(truth, "{TRUTH_CSV_HEADER}").map_err(io_err(&p_truth))?;
@@ -229,37 +243,99 @@ pub fn write_capture(
     writeln!(chirps, "{TRUTH_CHIRPS_CSV_HEADER}").map_err(io_err(&p_chirps))?;
 
     let shape = FrameShape::from(cfg);
-    let mut frame = AdcFrame::zeros(0, shape);
     let mut clipped = 0u64;
     let mut snrs = Vec::with_capacity(frames as usize);
     let mut max_echoes = 0usize;
     let mut noise = 0.0;
-    for f in 0..frames {
-        frame.index = f;
-        let stats = synth
-            .synthesize_frame(f, world, seed, &mut frame)
-            .map_err(|source| CaptureError::Signal { frame: f, source })?;
-        clipped += stats.clipped_samples;
-        snrs.push(stats.strongest_echo_snr_db);
-        max_echoes = max_echoes.max(stats.max_echoes_per_chirp);
-        noise = stats.noise_power_counts2;
-        bin.write_frame(&frame)?;
-        crate::truth_csv::write_frame_row(&mut truth, &world.frame_truth(f))
-            .map_err(io_err(&p_truth))?;
-        for l in 0..shape.loops {
-            for c in 0..shape.chirps {
-                crate::truth_csv::write_chirp_row(
-                    &mut chirps,
-                    f,
-                    l,
-                    c,
-                    &world.chirp_truth(f, l, c),
-                )
-                .map_err(io_err(&p_chirps))?;
+    // The bounded pipeline (module docs): this thread synthesises frame k + 1 while a writer
+    // thread encodes and writes frame k with its truth rows. Frames go to the writer through a
+    // channel of `PIPELINE_DEPTH` and come back (written) for `on_frame` and reuse, so at most
+    // `PIPELINE_DEPTH + 2` frames exist. The bytes are those of the sequential loop: one writer,
+    // frames in order.
+    let (pt, pc) = (&p_truth, &p_chirps);
+    let (bin, truth, chirps) = std::thread::scope(|sc| {
+        let (to_writer, written_rx) = std::sync::mpsc::sync_channel::<AdcFrame>(PIPELINE_DEPTH);
+        let (back_tx, back) = std::sync::mpsc::channel::<AdcFrame>();
+        let writer = sc.spawn(move || -> Result<_, CaptureError> {
+            let (mut bin, mut truth, mut chirps) = (bin, truth, chirps);
+            for frame in written_rx {
+                let f = frame.index;
+                bin.write_frame(&frame)?;
+                crate::truth_csv::write_frame_row(&mut truth, &world.frame_truth(f))
+                    .map_err(io_err(pt))?;
+                for l in 0..shape.loops {
+                    for c in 0..shape.chirps {
+                        crate::truth_csv::write_chirp_row(
+                            &mut chirps,
+                            f,
+                            l,
+                            c,
+                            &world.chirp_truth(f, l, c),
+                        )
+                        .map_err(io_err(pc))?;
+                    }
+                }
+                // The synthesis side may have stopped (its own error): nothing to hand back to.
+                let _ = back_tx.send(frame);
+            }
+            Ok((bin, truth, chirps))
+        });
+        let mut made = 0usize;
+        let mut spare: Vec<AdcFrame> = Vec::new();
+        let mut synth_err = None;
+        for f in 0..frames {
+            // Frames written so far, in order: report them, keep their buffers.
+            while let Ok(done) = back.try_recv() {
+                on_frame(&done, frames);
+                spare.push(done);
+            }
+            let mut frame = match spare.pop() {
+                Some(fr) => fr,
+                None if made < PIPELINE_DEPTH + 2 => {
+                    made += 1;
+                    AdcFrame::zeros(f, shape)
+                }
+                None => match back.recv() {
+                    Ok(done) => {
+                        on_frame(&done, frames);
+                        done
+                    }
+                    Err(_) => break, // the writer stopped on an error
+                },
+            };
+            frame.index = f;
+            match synth.synthesize_frame(f, world, seed, &mut frame) {
+                Ok(stats) => {
+                    clipped += stats.clipped_samples;
+                    snrs.push(stats.strongest_echo_snr_db);
+                    max_echoes = max_echoes.max(stats.max_echoes_per_chirp);
+                    noise = stats.noise_power_counts2;
+                }
+                Err(source) => {
+                    synth_err = Some(CaptureError::Signal { frame: f, source });
+                    break;
+                }
+            }
+            if to_writer.send(frame).is_err() {
+                break; // the writer stopped on an error
             }
         }
-        on_frame(&frame, frames);
-    }
+        drop(to_writer);
+        // The writer finishes what it was given (every frame before a synthesis error, as the
+        // sequential loop wrote them), then hangs up.
+        while let Ok(done) = back.recv() {
+            on_frame(&done, frames);
+        }
+        let written = match writer.join() {
+            Ok(r) => r,
+            Err(panic) => std::panic::resume_unwind(panic),
+        };
+        // An error of the writer is of an earlier frame than a synthesis error.
+        match (written, synth_err) {
+            (Err(e), _) | (Ok(_), Some(e)) => Err(e),
+            (Ok(w), None) => Ok(w),
+        }
+    })?;
     finish(bin.finish()?, &p_bin)?;
     finish(truth, &p_truth)?;
     finish(chirps, &p_chirps)?;
