@@ -1,9 +1,11 @@
 //! `Synthesizer`: one frame of I/Q from an [`EchoSource`], chirp by chirp in parallel.
 //!
 //! Per chirp `(l, c)` of frame `f` (docs/PHYSICS.md §3):
-//! 1. `t_k = cfg.chirp_ramp_start_s(f, l, c)`; `source.echoes(t_k, &mut buf)`.
+//! 1. `t_k = cfg.chirp_ramp_start_s(f, l, c)`; `source.echoes_firing(t_k, tx_mask, &mut buf)`
+//!    (path lengths for the chirp's firing TX only).
 //! 2. Each echo is checked (finite, positive legs, …) and given its amplitude `A` (counts) by the
-//!    radar equation ([`crate::chain`]).
+//!    radar equation ([`crate::chain`]; its per-configuration constants computed once, when
+//!    the synthesiser is built).
 //! 3. For every TX the chirp fires and every enabled RX, the beat signal
 //!    `A·exp(j(2π(f0·τ + S·τ·u − S·τ²/2) + phase_rad + τ·ω_n))`, `τ = L_{tx,rx}(u)/c`, is summed
 //!    on the ADC grid `u = adcStart + n/fs` (plus the HPF pre-roll), by the exact kernel
@@ -15,7 +17,7 @@
 //! Each chirp draws from its own generator ([`crate::rng`]), so frames are bit-identical at any
 //! thread count.
 
-use crate::chain::{ReceiverChain, lin_to_db};
+use crate::chain::{RadarEquation, ReceiverChain, lin_to_db};
 use crate::echo::{Echo, EchoSource, PathLength};
 use crate::error::SignalError;
 use crate::fast;
@@ -97,6 +99,8 @@ pub(crate) struct ChirpTiming {
     pub n_adc: usize,
     /// Transmitters fired (0 = TX1).
     pub tx: Vec<usize>,
+    /// The same as a mask (bit `i` = TX`i+1`), for [`EchoSource::echoes_firing`].
+    pub tx_mask: u8,
 }
 
 impl ChirpTiming {
@@ -143,6 +147,8 @@ pub struct Synthesizer {
     cfg: RadarConfig,
     settings: SignalSettings,
     chain: ReceiverChain,
+    /// The radar equation with its per-configuration constants computed once.
+    radar_eq: RadarEquation,
     shape: FrameShape,
     rx: Vec<usize>,
     timing: Vec<ChirpTiming>,
@@ -193,6 +199,7 @@ impl Synthesizer {
                     n_pre,
                     n_adc,
                     tx: (0..3).filter(|i| cp.tx_mask & (1 << i) != 0).collect(),
+                    tx_mask: cp.tx_mask & 0b111,
                 }
             })
             .collect();
@@ -241,6 +248,7 @@ impl Synthesizer {
             iq_gain: 10f64.powf(settings.iq_gain_imbalance_db / 20.0),
             iq_sin: phi.sin(),
             iq_cos: phi.cos(),
+            radar_eq: chain.radar_equation(),
             chain,
         })
     }
@@ -275,10 +283,12 @@ impl Synthesizer {
         self.timing[c].n_pre
     }
 
-    /// Complex amplitude of `echo` per (TX, RX) pair at the ADC (counts): the radar equation.
-    /// Meaningful for a valid echo (finite fields, positive legs).
+    /// Complex amplitude of `echo` per (TX, RX) pair at the ADC (counts): the radar equation,
+    /// as the synthesis uses it (constants hoisted; within 1e-13 of
+    /// [`ReceiverChain::amplitude_counts`]). Meaningful for a valid echo (finite fields,
+    /// positive legs).
     pub fn amplitude_counts(&self, echo: &Echo) -> f64 {
-        self.chain.amplitude_counts(echo)
+        self.radar_eq.amplitude_counts(echo)
     }
 
     /// Thermal-noise power per complex sample at the ADC, `k·T0·NF·fs·G_rx` in counts² —
@@ -425,7 +435,9 @@ impl Synthesizer {
         let t = &self.timing[c];
         let t_ramp_s = self.cfg.chirp_ramp_start_s(frame, l, c);
         scr.echoes.clear();
-        source.echoes(t_ramp_s, &mut scr.echoes);
+        // Path lengths of the firing transmitters only (TDM-MIMO: one per chirp); the kernels
+        // read no other `path[tx]` row.
+        source.echoes_firing(t_ramp_s, t.tx_mask, &mut scr.echoes);
         scr.prepared.clear();
         let mut strongest = 0.0f64;
         for (i, e) in scr.echoes.iter().enumerate() {
@@ -439,7 +451,7 @@ impl Synthesizer {
                 value,
                 reason,
             })?;
-            let amp = self.chain.amplitude_counts(e);
+            let amp = self.radar_eq.amplitude_counts(e);
             strongest = strongest.max(amp);
             scr.prepared.push(Prepared {
                 amp_counts: amp,
