@@ -18,7 +18,7 @@
 //!   and `E[χ²_s] = tr(S⁻¹MSMᵀ)` its expectation under the noise model (M the residual-maker;
 //!   = dof for weighted LS, ≥ dof for unweighted LS with unequal s_i), so residuals larger than
 //!   the noise explains widen it (never narrow it).
-//! - Pooled over frames ([`ResidualPool`], `docs/CRB.md` §6, eq. 11): one frame of a handful of
+//! - Pooled over frames ([`ResidualPool`], `docs/CRB.md` §5, eq. 11): one frame of a handful of
 //!   points has one or two residual degrees of freedom, too few to see a model error (floor
 //!   multipath blending two Doppler shifts in one cell, an unobserved v_z leaking through the
 //!   points' elevations) that the next frames share. A method keeps the last
