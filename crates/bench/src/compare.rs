@@ -163,6 +163,18 @@ pub fn check_compatible(dir: &str, base: &RunMeta, cand: &RunMeta) -> Result<(),
             base.detector, cand.detector
         )));
     }
+    if base.prior != cand.prior {
+        let show = |p: &Option<String>| {
+            p.as_deref()
+                .map_or("none", |s| s.split(' ').next().unwrap_or(s))
+                .to_string()
+        };
+        return Err(err(format!(
+            "run with prior {}, this run with {}: the methods were told different things",
+            show(&base.prior),
+            show(&cand.prior)
+        )));
+    }
     Ok(())
 }
 

@@ -498,9 +498,10 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(Vec<ResultRow>, RunMeta), OutputError>
                     || acc.max_frames != m.max_frames
                     || acc.methods != m.methods
                     || acc.detector != m.detector
+                    || acc.prior != m.prior
                 {
                     return Err(OutputError::Merge(format!(
-                        "{}: shard was run with other settings (suite, seed, frames, methods or detector differ)",
+                        "{}: shard was run with other settings (suite, seed, frames, methods, detector or prior differ)",
                         p.display()
                     )));
                 }
@@ -593,6 +594,44 @@ mod tests {
         r.speed_m_s = Some(truth + 0.01);
         r.status = RowStatus::Ok;
         r
+    }
+
+    /// Runs whose methods were told different priors are neither compared nor merged, and the
+    /// report says which prior was given.
+    #[test]
+    fn a_prior_is_recorded_and_runs_with_other_priors_are_not_paired() {
+        let base = RunMeta {
+            suite: "t".into(),
+            seed: None,
+            max_frames: None,
+            methods: vec!["m".into()],
+            scenes: vec![],
+            failures: vec![],
+            doppler_bin_m_s: 0.04,
+            radar_by_scene: Default::default(),
+            detector: "CA-CFAR".into(),
+            v_max_m_s: Some(4.0),
+            shard: None,
+            prior: None,
+        };
+        let with = RunMeta {
+            prior: Some(crate::PLATFORM_PRIOR_TEXT.to_string()),
+            ..base.clone()
+        };
+        let e = crate::check_compatible("base", &base, &with)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("run with prior none, this run with platform"),
+            "{e}"
+        );
+        assert!(crate::check_compatible("base", &with, &with.clone()).is_ok());
+        let json = serde_json::to_string(&base).unwrap();
+        assert!(!json.contains("prior"), "absent when none: {json}");
+        let back: RunMeta = serde_json::from_str(&serde_json::to_string(&with).unwrap()).unwrap();
+        assert_eq!(back, with);
+        assert!(render_report(&[], &with).contains("Prior given to the methods: platform ("));
+        assert!(!render_report(&[], &base).contains("Prior given"));
     }
 
     /// A suite that mixes radars bands each row by its own scene's Doppler bin, and counts an
