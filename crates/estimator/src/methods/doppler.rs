@@ -16,7 +16,7 @@
 
 use super::FrontEndCache;
 use crate::crb::{PointSigma, point_bound};
-use crate::estimate::{Diagnostics, Estimate, FrameInput, NoEstimate, SpeedEstimator};
+use crate::estimate::{Estimate, FrameInput, NoEstimate, SpeedEstimator};
 use crate::fit::{FitOptions, ResidualPool, choose_model, fit_velocity};
 use crate::freq::{dtft, flatten_envelope, quinn2};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, Point};
@@ -137,22 +137,13 @@ impl SpeedEstimator for DopplerBaseline {
         if opts.birge {
             self.pool.widen(&mut fit);
         }
-        let v = fit.velocity_m_s;
-        let (speed, alpha) =
-            super::speed_and_heading(v, model, input.heading_prior_is_axis, &p.timing)?;
-        let vel = fit.velocity();
-        Ok(Estimate {
-            speed_m_s: speed,
-            sigma_speed_m_s: vel.sigma_speed_m_s(),
-            velocity: Some(vel),
-            heading_rad: Some(alpha),
-            n_static: seg.static_idx.len(),
-            diagnostics: Diagnostics {
-                labels: seg.labels,
-                chi2_per_dof: Some(fit.chi2_per_dof),
-                ..Default::default()
-            },
-        })
+        super::estimate_of_fit(
+            &fit,
+            input.heading_prior_is_axis,
+            &p.timing,
+            seg.static_idx.len(),
+            seg.labels,
+        )
     }
 }
 

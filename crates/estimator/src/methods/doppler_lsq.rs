@@ -27,7 +27,7 @@
 
 use super::{FrontEndCache, direction};
 use crate::crb::{PointSigma, VelocityModel, point_bound};
-use crate::estimate::{Diagnostics, Estimate, FrameInput, NoEstimate, SpeedEstimator};
+use crate::estimate::{Estimate, FrameInput, NoEstimate, SpeedEstimator};
 use crate::fit::{FitOptions, ResidualPool, VelocityFit, choose_model, fit_velocity};
 use crate::freq::{TimedSample, ml_chirp_fit};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, Point, estimate_angle};
@@ -254,21 +254,13 @@ impl SpeedEstimator for DopplerLsq {
                 });
             }
         }
-        let (speed, heading) =
-            super::speed_and_heading(v, model, input.heading_prior_is_axis, &p.timing)?;
-        let vel = fit.velocity();
-        Ok(Estimate {
-            speed_m_s: speed,
-            sigma_speed_m_s: vel.sigma_speed_m_s(),
-            velocity: Some(vel),
-            heading_rad: Some(heading),
-            n_static: ms.len(),
-            diagnostics: Diagnostics {
-                labels: seg.labels,
-                chi2_per_dof: Some(fit.chi2_per_dof),
-                ..Default::default()
-            },
-        })
+        super::estimate_of_fit(
+            &fit,
+            input.heading_prior_is_axis,
+            &p.timing,
+            ms.len(),
+            seg.labels,
+        )
     }
 }
 

@@ -83,6 +83,32 @@ pub(crate) fn speed_and_heading(
     Ok((speed, heading))
 }
 
+/// The estimate of an LS velocity fit: speed and heading by [`speed_and_heading`] (v_max and
+/// the prior's sign checked there), the fit's velocity with its covariance, `n_static` points
+/// and the segmentation's `labels`.
+pub(crate) fn estimate_of_fit(
+    fit: &crate::fit::VelocityFit,
+    axis: bool,
+    timing: &crate::frontend::Timing,
+    n_static: usize,
+    labels: Vec<crate::estimate::PointLabel>,
+) -> Result<crate::estimate::Estimate, NoEstimate> {
+    let (speed, heading) = speed_and_heading(fit.velocity_m_s, fit.model, axis, timing)?;
+    let vel = fit.velocity();
+    Ok(crate::estimate::Estimate {
+        speed_m_s: speed,
+        sigma_speed_m_s: vel.sigma_speed_m_s(),
+        velocity: Some(vel),
+        heading_rad: Some(heading),
+        n_static,
+        diagnostics: crate::estimate::Diagnostics {
+            labels,
+            chi2_per_dof: Some(fit.chi2_per_dof),
+            ..Default::default()
+        },
+    })
+}
+
 /// Turn a signed speed `s` along heading `alpha` into (speed ≥ 0, heading). A negative `s`
 /// means motion along `alpha + π`; against a heading prior, more than one Doppler bin of it
 /// contradicts the prior (typically a folded Doppler) and is refused — unless the prior is an
