@@ -91,19 +91,31 @@ def estimate(
     cfar: str = "ca",
     first_frame: int = 0,
     threads: Optional[int] = None,
+    axis_prior_deg: Optional[float] = None,
 ) -> list[dict[str, Any]]:
     """Estimate the ego speed of every frame with each method, as ``egoradar estimate`` does.
 
     ``adc`` is ``[frame, loop, chirp, rx, sample]`` (or one frame), any complex dtype (converted
     to complex64). ``methods`` is ``"all"`` (default), a name or a list of names of
     ``METHOD_NAMES``; ``imu`` a ``{column: array}`` dict as ``Simulation.imu`` (needed by
-    ``imu``); frames are numbered from ``first_frame``. Returns one dict per frame and method:
+    ``imu``); frames are numbered from ``first_frame``. ``heading_prior_deg`` tells the methods
+    the direction of travel (degrees from boresight toward +x); ``axis_prior_deg`` instead the
+    axis of a wheeled platform that may reverse (its body x axis in the radar frame). Returns one dict per frame and method:
     ``frame``, ``method``, ``status`` (``"ok"`` or why there is no estimate), ``speed_m_s``,
     ``sigma_speed_m_s``, ``velocity_m_s`` (``(vx, vy, vz)``, ``vz`` ``None`` when not
     observed), ``covariance_m2_s2`` (3×3), ``heading_rad``, ``n_static``.
     """
     return _native.estimate(
-        _cube(adc), cfg, methods, imu, heading_prior_deg, seed, cfar, first_frame, threads
+        _cube(adc),
+        cfg,
+        methods,
+        imu,
+        heading_prior_deg,
+        seed,
+        cfar,
+        first_frame,
+        threads,
+        axis_prior_deg,
     )
 
 

@@ -101,6 +101,7 @@ def estimate(
     cfar: str = "ca",
     first_frame: int = 0,
     threads: Optional[int] = None,
+    axis_prior_deg: Optional[float] = None,
 ) -> list[dict[str, Any]]: ...
 def bench(
     suite: Optional[_Path] = None,

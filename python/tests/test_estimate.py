@@ -78,6 +78,13 @@ def test_bad_arguments():
         egoradar.estimate(sim.adc, sim.cfg, cfar="xx")
     with pytest.raises(egoradar.InputError, match="heading_prior_deg: NaN is not finite"):
         egoradar.estimate(sim.adc, sim.cfg, heading_prior_deg=float("nan"))
+    with pytest.raises(egoradar.InputError, match="axis_prior_deg: inf is not finite"):
+        egoradar.estimate(sim.adc, sim.cfg, axis_prior_deg=float("inf"))
+    with pytest.raises(egoradar.InputError, match="give one of them"):
+        egoradar.estimate(sim.adc, sim.cfg, heading_prior_deg=0.0, axis_prior_deg=0.0)
+    # The axis prior is accepted and used (the scene's UGV drives along boresight).
+    (r,) = egoradar.estimate(sim.adc, sim.cfg, methods=["doppler-interp"], axis_prior_deg=0.0)
+    assert r["status"] == "ok" and abs(r["speed_m_s"] - 0.015) < 1e-3, r
     bad_imu = dict(sim.imu)
     bad_imu["az_m_s2"] = bad_imu["az_m_s2"].copy()
     bad_imu["az_m_s2"][3] = np.nan

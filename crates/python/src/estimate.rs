@@ -5,7 +5,7 @@ use crate::array::frames_of;
 use crate::cfg::PyRadarConfig;
 use crate::errors::input;
 use egoradar_estimator::{
-    Estimate, FramePipeline, FrontEndConfig, METHOD_NAMES, NoEstimate, SpeedEstimator,
+    Estimate, FramePipeline, FrontEndConfig, METHOD_NAMES, MotionPrior, NoEstimate, SpeedEstimator,
     make_estimator,
 };
 use egoradar_radar::{AdcFrame, FrameShape, ImuSample, RadarConfig};
@@ -94,19 +94,11 @@ fn run(
     frames: &[AdcFrame],
     pipeline: &mut FramePipeline,
     imu: &[ImuSample],
-    prior_rad: Option<f64>,
+    prior: Option<MotionPrior>,
 ) -> Vec<Outcome> {
     let mut out = Vec::new();
     for frame in frames {
-        for m in pipeline
-            .run(
-                frame,
-                cfg,
-                imu,
-                prior_rad.map(egoradar_estimator::MotionPrior::Heading),
-            )
-            .methods
-        {
+        for m in pipeline.run(frame, cfg, imu, prior).methods {
             out.push(Outcome {
                 frame: frame.index,
                 method: m.method,
@@ -167,7 +159,7 @@ fn outcome_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict
 /// None, "heading_rad", "n_static"}`; `status` is `"ok"` or the reason there is no estimate.
 /// Frames are numbered from `first_frame` (their times follow from it). The GIL is released.
 #[pyfunction]
-#[pyo3(signature = (adc, cfg, methods=None, imu=None, heading_prior_deg=None, seed=0, cfar="ca", first_frame=0, threads=None))]
+#[pyo3(signature = (adc, cfg, methods=None, imu=None, heading_prior_deg=None, seed=0, cfar="ca", first_frame=0, threads=None, axis_prior_deg=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn estimate<'py>(
     py: Python<'py>,
@@ -180,17 +172,33 @@ pub(crate) fn estimate<'py>(
     cfar: &str,
     first_frame: u64,
     threads: Option<usize>,
+    axis_prior_deg: Option<f64>,
 ) -> PyResult<Bound<'py, PyList>> {
     let c = &cfg.inner;
     let names = match methods {
         Some(m) if !m.is_none() => method_names(m)?,
         _ => METHOD_NAMES.to_vec(),
     };
-    if let Some(h) = heading_prior_deg
-        && !h.is_finite()
-    {
-        return Err(input(format!("heading_prior_deg: {h} is not finite")));
+    for (name, x) in [
+        ("heading_prior_deg", heading_prior_deg),
+        ("axis_prior_deg", axis_prior_deg),
+    ] {
+        if let Some(h) = x
+            && !h.is_finite()
+        {
+            return Err(input(format!("{name}: {h} is not finite")));
+        }
     }
+    let prior = match (heading_prior_deg, axis_prior_deg) {
+        (Some(_), Some(_)) => {
+            return Err(input(
+                "heading_prior_deg and axis_prior_deg: give one of them".to_string(),
+            ));
+        }
+        (Some(h), None) => Some(MotionPrior::Heading(h.to_radians())),
+        (None, Some(a)) => Some(MotionPrior::Axis(a.to_radians())),
+        (None, None) => None,
+    };
     let imu = imu_of(imu)?;
     let frames = frames_of(adc, FrameShape::from(c), first_frame, "adc")?;
     let ests: Vec<Box<dyn SpeedEstimator>> = names
@@ -200,7 +208,6 @@ pub(crate) fn estimate<'py>(
     let mut pipeline =
         FramePipeline::new(c, front_end(cfar)?, ests).map_err(|e| input(format!("cfg: {e}")))?;
     let pool = crate::pool(threads)?;
-    let prior = heading_prior_deg.map(f64::to_radians);
     let outcomes = py.detach(|| pool.install(|| run(c, &frames, &mut pipeline, &imu, prior)));
     let list = PyList::empty(py);
     for o in &outcomes {
