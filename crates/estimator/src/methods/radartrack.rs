@@ -421,9 +421,10 @@ const CONSISTENCY_FALSE_ALARM: f64 = 0.01;
 /// `T ~ χ²(P − 1)`; when `T` exceeds its `1 − CONSISTENCY_FALSE_ALARM` quantile the points
 /// disagree beyond their noise (a model error the sandwich cannot see: vibration, motion
 /// within the frame, multipath), and the variance is scaled by the Birge ratio `T/(P − 1)`;
-/// else 1; also returns `(T, P − 1)` for the pooled test. Gated rather than always applied because with a handful of points the ratio has
-/// few degrees of freedom and, applied always, would widen a σ that is right (measured: 2σ
-/// coverage 98.5–99.5 % on the clean calibration scene).
+/// else 1; also returns `(T, P − 1)` for the pooled test (eq. 11). Gated rather than always
+/// applied because with a handful of points the ratio has few degrees of freedom and, applied
+/// always, would widen a σ that is right (measured: 2σ coverage 98.5–99.5 % on the clean
+/// calibration scene).
 fn consistency_scale(
     samples: &[f64],
     tags: &[(usize, usize)],
