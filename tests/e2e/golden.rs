@@ -268,7 +268,7 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
             ),
             (
                 "report.md",
-                "f4d73e4885fb29e91c78bfad2417ced00bd412d0e09cfd67efe2fdffb33abd89",
+                "35214102272a337991b425f5c4a6e818d7f6c942cdcb7603d7d639c7cee1c6a3",
             ),
             (
                 "run.json",

@@ -286,14 +286,41 @@ pub(crate) fn render_calibration(
             .collect();
         let _ = writeln!(
             out,
-            "\n**Implausible \"ok\" estimates** (speed above {vmax}, or |error| > 10σ): {} of {} rows — {}{}.\n",
+            "\n**Implausible \"ok\" estimates** (speed above {vmax}, or |error| > 10σ): {} of {} rows{} — {}{}.\n",
             bad.len(),
             rows.len(),
+            implausible_breakdown(&bad),
             list.join("; "),
             if bad.len() > 12 { "; …" } else { "" }
         );
     }
     out
+}
+
+/// ` (by method: a 3, b 1; N of them planar with |v_z| > |error|, …)` for the implausible
+/// line: which methods, and how many are planar estimates (v_z not observed) on frames whose
+/// true vertical speed is larger than the error. A planar fit reads `v_z·sin φ_i` of each
+/// point at elevation φ_i into its radial velocities, so its error from v_z is at most |v_z|:
+/// only these rows can the unobserved v_z explain (a necessary condition, not a proof).
+fn implausible_breakdown(bad: &[&ResultRow]) -> String {
+    let mut by: std::collections::BTreeMap<&str, usize> = Default::default();
+    for r in bad {
+        *by.entry(r.method.as_str()).or_default() += 1;
+    }
+    let methods: Vec<String> = by.iter().map(|(m, n)| format!("{m} {n}")).collect();
+    let vz = bad
+        .iter()
+        .filter(|r| {
+            r.vx_m_s.is_some()
+                && r.vz_m_s.is_none()
+                && r.estimand_abs_error_m_s()
+                    .is_some_and(|e| r.truth_vz_m_s.abs() > e)
+        })
+        .count();
+    format!(
+        " (by method: {}; {vz} of them planar with |v_z| > |error|, the only ones the unobserved v_z can explain)",
+        methods.join(", ")
+    )
 }
 
 #[cfg(test)]
@@ -309,5 +336,41 @@ mod tests {
         assert_eq!(speed_band(0.61, bin), "High");
         assert_eq!(speed_band(1.05, bin), "High");
         assert_eq!(speed_band(1.06, bin), "High");
+    }
+
+    #[test]
+    fn the_implausible_breakdown_counts_methods_and_rows_an_unobserved_vz_explains() {
+        let row = |method: &str, vz_truth: f64, est_vy: f64, vz_est: Option<f64>| {
+            let mut r = ResultRow::pending(
+                crate::results::SceneTag {
+                    scene: "s",
+                    category: "c",
+                    label: "l",
+                    platform: "uav",
+                },
+                0,
+                0.0,
+                crate::results::RowTruth::from_velocity([0.0, 0.2, vz_truth]),
+                method,
+                None,
+            );
+            r.vx_m_s = Some(0.0);
+            r.vy_m_s = Some(est_vy);
+            r.vz_m_s = vz_est;
+            r.speed_m_s = Some(est_vy.hypot(vz_est.unwrap_or(0.0)));
+            r.sigma_speed_m_s = Some(1e-5);
+            r.status = crate::results::RowStatus::Ok;
+            r
+        };
+        let rows = [
+            row("a", 0.1, 0.203, None), // planar, 3 mm/s off, |v_z| 100 mm/s: explained
+            row("a", 0.001, 0.203, None), // planar, 3 mm/s off, |v_z| 1 mm/s: not
+            row("b", 0.1, 0.203, Some(0.1)), // 3-D: v_z was estimated, not explained by it
+        ];
+        let bad: Vec<&ResultRow> = rows.iter().collect();
+        assert_eq!(
+            implausible_breakdown(&bad),
+            " (by method: a 2, b 1; 1 of them planar with |v_z| > |error|, the only ones the unobserved v_z can explain)"
+        );
     }
 }
