@@ -245,7 +245,7 @@ impl ReceiverChain {
     }
 
     /// Complex amplitude of one echo per (TX, RX) pair (counts), `FS·sqrt(P_r·G_rx/P_fs)` in
-    /// the textbook order (the synthesiser uses the same formula hoisted, [`RadarEquation`]).
+    /// the textbook order (the synthesiser uses the same formula hoisted, `RadarEquation`).
     pub fn amplitude_counts(&self, e: &Echo) -> f64 {
         self.received_power_w(e).sqrt() * self.counts_per_sqrt_w()
     }
