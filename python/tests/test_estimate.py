@@ -82,9 +82,13 @@ def test_bad_arguments():
         egoradar.estimate(sim.adc, sim.cfg, axis_prior_deg=float("inf"))
     with pytest.raises(egoradar.InputError, match="give one of them"):
         egoradar.estimate(sim.adc, sim.cfg, heading_prior_deg=0.0, axis_prior_deg=0.0)
-    # The axis prior is accepted and used (the scene's UGV drives along boresight).
-    (r,) = egoradar.estimate(sim.adc, sim.cfg, methods=["doppler-interp"], axis_prior_deg=0.0)
-    assert r["status"] == "ok" and abs(r["speed_m_s"] - 0.015) < 1e-3, r
+    # The axis prior is accepted and used: the scene's UGV drives forward along boresight, so
+    # it gives what the heading prior gives, and not the unconstrained planar fit.
+    one = dict(methods=["doppler-interp"])
+    (a,) = egoradar.estimate(sim.adc, sim.cfg, axis_prior_deg=0.0, **one)
+    (h,) = egoradar.estimate(sim.adc, sim.cfg, heading_prior_deg=0.0, **one)
+    (f,) = egoradar.estimate(sim.adc, sim.cfg, **one)
+    assert a["status"] == "ok" and a["speed_m_s"] == h["speed_m_s"] != f["speed_m_s"], (a, h, f)
     bad_imu = dict(sim.imu)
     bad_imu["az_m_s2"] = bad_imu["az_m_s2"].copy()
     bad_imu["az_m_s2"][3] = np.nan
