@@ -23,13 +23,10 @@ pub struct FrameInput<'a> {
     /// The shared front-end product of this frame (computed once for all methods). When
     /// `None`, a method runs its own front end.
     pub front: Option<&'a FrontEndProduct>,
-    /// A known heading α of the radar velocity (rad, from boresight toward +x), when the
-    /// platform's direction of travel is known (e.g. a UGV driving straight). One static point
+    /// What is known of the radar velocity's direction, when the platform's travel is known
+    /// (e.g. a UGV driving straight, or along its wheel axis either way). One static point
     /// cannot give a heading; with a prior it gives the speed.
-    pub heading_prior_rad: Option<f64>,
-    /// The prior is an axis, not a direction: the velocity lies along `heading_prior_rad` or
-    /// against it ([`MotionPrior::Axis`], a non-holonomic platform that may reverse).
-    pub heading_prior_is_axis: bool,
+    pub prior: Option<MotionPrior>,
 }
 
 /// What a user knows of the direction of the radar's velocity (radar frame, rad from boresight
@@ -61,8 +58,7 @@ impl<'a> FrameInput<'a> {
             t_s: frame_mid_time_s(cfg, frame.index),
             imu: &[],
             front: None,
-            heading_prior_rad: None,
-            heading_prior_is_axis: false,
+            prior: None,
         }
     }
     /// With a shared front-end product.
@@ -76,16 +72,17 @@ impl<'a> FrameInput<'a> {
         self
     }
     /// With a known heading (rad).
-    pub fn with_heading_prior(mut self, heading_rad: Option<f64>) -> Self {
-        self.heading_prior_rad = heading_rad;
-        self.heading_prior_is_axis = false;
-        self
+    pub fn with_heading_prior(self, heading_rad: Option<f64>) -> Self {
+        self.with_motion_prior(heading_rad.map(MotionPrior::Heading))
     }
     /// With a motion prior (a heading, or an axis travelled either way), or none.
     pub fn with_motion_prior(mut self, prior: Option<MotionPrior>) -> Self {
-        self.heading_prior_rad = prior.map(|p| p.angle_rad());
-        self.heading_prior_is_axis = matches!(prior, Some(MotionPrior::Axis(_)));
+        self.prior = prior;
         self
+    }
+    /// The prior's angle α (rad, from boresight toward +x), heading or axis alike.
+    pub fn heading_prior_rad(&self) -> Option<f64> {
+        self.prior.map(|p| p.angle_rad())
     }
 }
 

@@ -106,7 +106,7 @@ impl SpeedEstimator for DopplerBaseline {
         let kind = self.kind;
         let params = self.segment.clone();
         let p = self.cache.product(input)?;
-        let seg = segment(&p.points, &p.timing, input.heading_prior_rad, &params)?;
+        let seg = segment(&p.points, &p.timing, input.heading_prior_rad(), &params)?;
         let bin = p.timing.velocity_bin_m_s;
         let pts: Vec<PointSigma> = seg
             .static_idx
@@ -127,7 +127,7 @@ impl SpeedEstimator for DopplerBaseline {
                 b
             })
             .collect();
-        let model = choose_model(&pts, input.heading_prior_rad, MIN_ELEVATION_SPREAD_RAD);
+        let model = choose_model(&pts, input.heading_prior_rad(), MIN_ELEVATION_SPREAD_RAD);
         let opts = FitOptions {
             // Argmax: σ is the exact quantisation variance; residuals would count it twice.
             birge: kind != DopplerKind::Argmax,
@@ -139,7 +139,7 @@ impl SpeedEstimator for DopplerBaseline {
         }
         super::estimate_of_fit(
             &fit,
-            input.heading_prior_is_axis,
+            input.prior,
             &p.timing,
             seg.static_idx.len(),
             seg.labels,

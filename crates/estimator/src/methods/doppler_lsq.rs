@@ -222,14 +222,23 @@ impl SpeedEstimator for DopplerLsq {
         let mut keep = PreviousPoints::default();
         keep.set(input.t_s, &p.points);
         let prev = self.prev.replace(keep);
-        let seg = segment(&p.points, &p.timing, input.heading_prior_rad, &prm.segment)?;
+        let seg = segment(
+            &p.points,
+            &p.timing,
+            input.heading_prior_rad(),
+            &prm.segment,
+        )?;
         let ms: Vec<PointMeasurement> = seg
             .static_idx
             .iter()
             .filter_map(|&i| measure_point(p, &p.points[i], prm.angle_sigma_floor_rad))
             .collect();
         let pts: Vec<PointSigma> = ms.iter().map(PointMeasurement::sigma).collect();
-        let model = choose_model(&pts, input.heading_prior_rad, prm.min_elevation_spread_rad);
+        let model = choose_model(
+            &pts,
+            input.heading_prior_rad(),
+            prm.min_elevation_spread_rad,
+        );
         let mut fit = robust_velocity(&ms, model, prm.huber_k, prm.max_cond)?;
         self.pool.widen(&mut fit);
         let v = fit.velocity_m_s;
@@ -254,13 +263,7 @@ impl SpeedEstimator for DopplerLsq {
                 });
             }
         }
-        super::estimate_of_fit(
-            &fit,
-            input.heading_prior_is_axis,
-            &p.timing,
-            ms.len(),
-            seg.labels,
-        )
+        super::estimate_of_fit(&fit, input.prior, &p.timing, ms.len(), seg.labels)
     }
 }
 

@@ -6,7 +6,7 @@ pub(crate) mod imu;
 pub(crate) mod kellner;
 pub(crate) mod radartrack;
 
-use crate::estimate::{FrameInput, NoEstimate};
+use crate::estimate::{FrameInput, MotionPrior, NoEstimate};
 use crate::frontend::{FrontEnd, FrontEndConfig, FrontEndProduct};
 
 /// A method's own front end, used when the caller shares none.
@@ -67,12 +67,12 @@ pub(crate) fn direction(az: f64, el: f64) -> [f64; 3] {
 pub(crate) fn speed_and_heading(
     v: [f64; 3],
     model: crate::crb::VelocityModel,
-    axis: bool,
+    prior: Option<MotionPrior>,
     timing: &crate::frontend::Timing,
 ) -> Result<(f64, f64), NoEstimate> {
     let (speed, heading) = match model {
         crate::crb::VelocityModel::KnownHeading(a) => {
-            resolve_signed(v[0] * a.sin() + v[1] * a.cos(), a, Some(a), axis, timing)?
+            resolve_signed(v[0] * a.sin() + v[1] * a.cos(), a, prior, timing)?
         }
         _ => (
             (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(),
@@ -88,12 +88,12 @@ pub(crate) fn speed_and_heading(
 /// and the segmentation's `labels`.
 pub(crate) fn estimate_of_fit(
     fit: &crate::fit::VelocityFit,
-    axis: bool,
+    prior: Option<MotionPrior>,
     timing: &crate::frontend::Timing,
     n_static: usize,
     labels: Vec<crate::estimate::PointLabel>,
 ) -> Result<crate::estimate::Estimate, NoEstimate> {
-    let (speed, heading) = speed_and_heading(fit.velocity_m_s, fit.model, axis, timing)?;
+    let (speed, heading) = speed_and_heading(fit.velocity_m_s, fit.model, prior, timing)?;
     let vel = fit.velocity();
     Ok(crate::estimate::Estimate {
         speed_m_s: speed,
@@ -112,12 +112,11 @@ pub(crate) fn estimate_of_fit(
 /// Turn a signed speed `s` along heading `alpha` into (speed ≥ 0, heading). A negative `s`
 /// means motion along `alpha + π`; against a heading prior, more than one Doppler bin of it
 /// contradicts the prior (typically a folded Doppler) and is refused — unless the prior is an
-/// axis (`axis`, [`crate::MotionPrior::Axis`]), along which either sign is motion.
+/// axis ([`MotionPrior::Axis`]), along which either sign is motion.
 pub(crate) fn resolve_signed(
     s: f64,
     alpha: f64,
-    prior: Option<f64>,
-    axis: bool,
+    prior: Option<MotionPrior>,
     timing: &crate::frontend::Timing,
 ) -> Result<(f64, f64), NoEstimate> {
     if !s.is_finite() || !alpha.is_finite() {
@@ -129,7 +128,7 @@ pub(crate) fn resolve_signed(
     if s >= 0.0 {
         return Ok((s, alpha));
     }
-    if prior.is_some() && !axis && -s > timing.velocity_bin_m_s {
+    if matches!(prior, Some(MotionPrior::Heading(_))) && -s > timing.velocity_bin_m_s {
         return Err(NoEstimate::AgainstHeadingPrior { speed_m_s: s });
     }
     Ok((-s, crate::segment::wrap_pi(alpha + std::f64::consts::PI)))
@@ -152,15 +151,16 @@ mod tests {
         let t = timing();
         let a = 0.3;
         // Forward along the prior: the same answer for both kinds.
-        assert_eq!(resolve_signed(0.2, a, Some(a), false, &t), Ok((0.2, a)));
-        assert_eq!(resolve_signed(0.2, a, Some(a), true, &t), Ok((0.2, a)));
+        let (heading, axis) = (Some(MotionPrior::Heading(a)), Some(MotionPrior::Axis(a)));
+        assert_eq!(resolve_signed(0.2, a, heading, &t), Ok((0.2, a)));
+        assert_eq!(resolve_signed(0.2, a, axis, &t), Ok((0.2, a)));
         // Reversing at 0.3 m/s (several Doppler bins): against a heading it is refused, along
         // an axis it is motion at α + π.
         assert!(matches!(
-            resolve_signed(-0.3, a, Some(a), false, &t),
+            resolve_signed(-0.3, a, heading, &t),
             Err(NoEstimate::AgainstHeadingPrior { .. })
         ));
-        let (s, h) = resolve_signed(-0.3, a, Some(a), true, &t).unwrap();
+        let (s, h) = resolve_signed(-0.3, a, axis, &t).unwrap();
         assert_eq!(s, 0.3);
         assert!((h - (a - std::f64::consts::PI)).abs() < 1e-12, "{h}");
     }

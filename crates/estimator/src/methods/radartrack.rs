@@ -150,7 +150,12 @@ impl SpeedEstimator for RadarTrack {
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate> {
         let prm = self.params.clone();
         let p = self.cache.product(input)?;
-        let seg = segment(&p.points, &p.timing, input.heading_prior_rad, &prm.segment)?;
+        let seg = segment(
+            &p.points,
+            &p.timing,
+            input.heading_prior_rad(),
+            &prm.segment,
+        )?;
         let alpha = seg.heading_rad;
         let (k_lo, k_hi) = p.bin_range;
         // 3. Candidate bins.
@@ -289,13 +294,7 @@ impl SpeedEstimator for RadarTrack {
         let hi = percentile(&samples, 99.0).unwrap_or(mode) + 4.0 * h;
         diag.roots_histogram = Some(histogram(&samples, lo, hi, 64));
         diag.mode_bandwidth_m_s = Some(h);
-        let (speed, alpha) = super::resolve_signed(
-            mode,
-            alpha,
-            input.heading_prior_rad,
-            input.heading_prior_is_axis,
-            &p.timing,
-        )?;
+        let (speed, alpha) = super::resolve_signed(mode, alpha, input.prior, &p.timing)?;
         check_aliasing(speed, p.timing.max_velocity_m_s)?;
         // 8. Uncertainty, never below the CRB of the speed along the heading.
         let crb = {
