@@ -20,7 +20,7 @@
 
 use crate::objects::{Plane, scatterer_kinematics};
 use crate::world::SimWorld;
-use egoradar_signal::{Echo, EchoSource, PathLength};
+use egoradar_signal::{Echo, EchoSource, PathLength, fires};
 use nalgebra::{UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::{Ray, RayCast};
@@ -90,12 +90,6 @@ pub struct PropagationPath {
 const RAY_EPS_M: f64 = 1e-4;
 
 type Kin = [Vector3<f64>; 3];
-
-/// Bit `tx` of a TX mask (bit `i` = TX`i+1`, as `EchoSource::echoes_firing`).
-#[inline]
-fn fires(tx_mask: u8, tx: usize) -> bool {
-    tx_mask & (1 << tx) != 0
-}
 
 fn leg_length(q: &Kin, a: &Kin) -> (PathLength, Vector3<f64>) {
     let d = q[0] - a[0];

@@ -74,8 +74,9 @@ pub trait EchoSource: Sync {
     }
 }
 
-/// Bit `tx` of a TX mask (bit `i` = TX`i+1`).
+/// Whether TX`tx+1` fires in a chirp of TX mask `tx_mask` (bit `i` = TX`i+1`, the cfg's
+/// `chirpCfg` mask and [`EchoSource::echoes_firing`]'s).
 #[inline]
-pub(crate) fn fires(tx_mask: u8, tx: usize) -> bool {
+pub fn fires(tx_mask: u8, tx: usize) -> bool {
     tx_mask & (1 << tx) != 0
 }

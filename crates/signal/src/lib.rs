@@ -40,7 +40,7 @@ mod settings;
 mod synth;
 
 pub use chain::{AntennaPattern, ReceiverChain};
-pub use echo::{Echo, EchoSource, PathLength};
+pub use echo::{Echo, EchoSource, PathLength, fires};
 pub use error::SignalError;
 pub use hpf::{IfHighPass, OnePoleHighPass};
 pub use point_targets::{PointTarget, PointTargets};

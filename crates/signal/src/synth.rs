@@ -198,7 +198,9 @@ impl Synthesizer {
                     ts_s: ts,
                     n_pre,
                     n_adc,
-                    tx: (0..3).filter(|i| cp.tx_mask & (1 << i) != 0).collect(),
+                    tx: (0..3)
+                        .filter(|&i| crate::echo::fires(cp.tx_mask, i))
+                        .collect(),
                     tx_mask: cp.tx_mask & 0b111,
                 }
             })
