@@ -92,6 +92,7 @@ def estimate(
     first_frame: int = 0,
     threads: Optional[int] = None,
     axis_prior_deg: Optional[float] = None,
+    paper_segmentation: bool = False,
 ) -> list[dict[str, Any]]:
     """Estimate the ego speed of every frame with each method, as ``egoradar estimate`` does.
 
@@ -100,7 +101,11 @@ def estimate(
     ``METHOD_NAMES``; ``imu`` a ``{column: array}`` dict as ``Simulation.imu`` (needed by
     ``imu``); frames are numbered from ``first_frame``. ``heading_prior_deg`` tells the methods
     the direction of travel (degrees from boresight toward +x); ``axis_prior_deg`` instead the
-    axis of a wheeled platform that may reverse (its body x axis in the radar frame). Returns one dict per frame and method:
+    axis of a wheeled platform that may reverse (its body x axis in the radar frame).
+    ``paper_segmentation`` gives ``radartrack`` the paper's single-frame segmentation instead
+    of the temporal one (static points confirmed by their drift over the last frames); the
+    methods keep their state from frame to frame, so pass a capture's frames in order.
+    Returns one dict per frame and method:
     ``frame``, ``method``, ``status`` (``"ok"`` or why there is no estimate), ``speed_m_s``,
     ``sigma_speed_m_s``, ``velocity_m_s`` (``(vx, vy, vz)``, ``vz`` ``None`` when not
     observed), ``covariance_m2_s2`` (3×3), ``heading_rad``, ``n_static``.
@@ -116,6 +121,7 @@ def estimate(
         first_frame,
         threads,
         axis_prior_deg,
+        paper_segmentation,
     )
 
 

@@ -102,6 +102,7 @@ def estimate(
     first_frame: int = 0,
     threads: Optional[int] = None,
     axis_prior_deg: Optional[float] = None,
+    paper_segmentation: bool = False,
 ) -> list[dict[str, Any]]: ...
 def bench(
     suite: Optional[_Path] = None,

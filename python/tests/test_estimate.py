@@ -89,6 +89,14 @@ def test_bad_arguments():
     (h,) = egoradar.estimate(sim.adc, sim.cfg, heading_prior_deg=0.0, **one)
     (f,) = egoradar.estimate(sim.adc, sim.cfg, **one)
     assert a["status"] == "ok" and a["speed_m_s"] == h["speed_m_s"] != f["speed_m_s"], (a, h, f)
+    # The paper's segmentation is a setting of radartrack only: the other methods answer the
+    # same with it.
+    for m in ["doppler-interp", "radartrack"]:
+        (p,) = egoradar.estimate(sim.adc, sim.cfg, methods=[m], paper_segmentation=True)
+        (t,) = egoradar.estimate(sim.adc, sim.cfg, methods=[m])
+        assert p["status"] == t["status"] == "ok", (p, t)
+        if m == "doppler-interp":
+            assert p["speed_m_s"] == t["speed_m_s"], (p, t)
     bad_imu = dict(sim.imu)
     bad_imu["az_m_s2"] = bad_imu["az_m_s2"].copy()
     bad_imu["az_m_s2"][3] = np.nan

@@ -260,15 +260,15 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "3b5f4c39837752529c7bd549f2c546d7a36dabe4c24056365ad2831efbb469f0",
+                "1367277c393d9aedd680b4be7b523c81bdf3448cd6bae213c61fbb3b7185d28c",
             ),
             (
                 "results.json",
-                "ff06b9ebbceb8040f8f6fb96ffb4c3b7e4ae6e9a0dd3be713b31c639baed507b",
+                "6db382e8b1a737f8840dc9de42130c1a858cc54c4030db1f5edfb168d7ed0bad",
             ),
             (
                 "report.md",
-                "35214102272a337991b425f5c4a6e818d7f6c942cdcb7603d7d639c7cee1c6a3",
+                "54574a570566351f1f9f9a870582a54dd55419703143a9834b06ba1f7a1fbdd4",
             ),
             (
                 "run.json",

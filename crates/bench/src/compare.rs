@@ -175,6 +175,18 @@ pub fn check_compatible(dir: &str, base: &RunMeta, cand: &RunMeta) -> Result<(),
             show(&cand.prior)
         )));
     }
+    if base.segmentation != cand.segmentation {
+        let show = |p: &Option<String>| {
+            p.as_deref()
+                .map_or("temporal", |s| s.split(' ').next().unwrap_or(s))
+                .to_string()
+        };
+        return Err(err(format!(
+            "run with {} segmentation, this run with {}",
+            show(&base.segmentation),
+            show(&cand.segmentation)
+        )));
+    }
     Ok(())
 }
 

@@ -39,9 +39,9 @@ pub use suite::{
 
 // Running a suite: validation up front, one scene at a time, in-process methods.
 pub use run::{
-    FailureCause, InProcess, InProcessMethod, PLATFORM_PRIOR_TEXT, Progress, RunOptions,
-    SceneFailure, SceneRun, build_checked, detector_name, load as load_scene, planned_frames,
-    platform_prior, run_scene,
+    FailureCause, InProcess, InProcessMethod, PAPER_SEGMENTATION_TEXT, PLATFORM_PRIOR_TEXT,
+    Progress, RunOptions, SceneFailure, SceneRun, build_checked, detector_name, load as load_scene,
+    planned_frames, platform_prior, run_scene,
 };
 pub use session::{RunPlan, SuiteCheck, SuiteRun, check_suite};
 

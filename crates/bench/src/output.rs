@@ -51,6 +51,10 @@ pub struct RunMeta {
     /// absent when none was, and in outputs written before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prior: Option<String>,
+    /// The segmentation `radartrack` used when not the default temporal one
+    /// (`--paper-segmentation`, [`crate::PAPER_SEGMENTATION_TEXT`]); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub segmentation: Option<String>,
 }
 
 /// One scene's velocity axis (m/s): `bin = λ_eff/(2·N_loops·T)`, `v_max = λ_eff/(4T)`, T the
@@ -268,6 +272,9 @@ pub(crate) fn render_report(rows: &[ResultRow], meta: &RunMeta) -> String {
     ));
     if let Some(p) = &meta.prior {
         out.push_str(&format!("Prior given to the methods: {p}.\n\n"));
+    }
+    if let Some(s) = &meta.segmentation {
+        out.push_str(&format!("Segmentation: {s}.\n\n"));
     }
     let paper = crate::prose::has_paper_scenes(rows);
     out.push_str(&crate::prose::intro(paper, rows));
@@ -499,9 +506,10 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(Vec<ResultRow>, RunMeta), OutputError>
                     || acc.methods != m.methods
                     || acc.detector != m.detector
                     || acc.prior != m.prior
+                    || acc.segmentation != m.segmentation
                 {
                     return Err(OutputError::Merge(format!(
-                        "{}: shard was run with other settings (suite, seed, frames, methods, detector or prior differ)",
+                        "{}: shard was run with other settings (suite, seed, frames, methods, detector, prior or segmentation differ)",
                         p.display()
                     )));
                 }
@@ -613,6 +621,7 @@ mod tests {
             v_max_m_s: Some(4.0),
             shard: None,
             prior: None,
+            segmentation: None,
         };
         let with = RunMeta {
             prior: Some(crate::PLATFORM_PRIOR_TEXT.to_string()),
@@ -660,6 +669,7 @@ mod tests {
             v_max_m_s: Some(4.0),
             shard: None,
             prior: None,
+            segmentation: None,
         };
         // 0.045 m/s is above the fine radar's bin and below the coarse one's.
         let rows = vec![speed_row("fine", 0.045), speed_row("coarse", 0.045)];

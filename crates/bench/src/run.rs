@@ -9,7 +9,8 @@ use crate::results::{ResultRow, sort_rows};
 use crate::suite::SuiteEntry;
 use egoradar_estimator::frame_crb;
 use egoradar_estimator::{
-    FramePipeline, FrontEndConfig, MotionPrior, NoEstimate, UnknownMethod, make_estimator,
+    FramePipeline, FrontEndConfig, MethodSettings, MotionPrior, NoEstimate, UnknownMethod,
+    make_estimator_with,
 };
 use egoradar_radar::{AdcFrame, FrameShape, ImuSample, RadarConfig};
 use egoradar_scene::spec::PlatformKind;
@@ -36,7 +37,13 @@ pub struct RunOptions {
     pub in_process: Vec<InProcess>,
     /// Give each UGV scene's methods the platform's axis prior ([`platform_prior`]).
     pub platform_prior: bool,
+    /// `radartrack` segments each frame alone, as the paper does (`--paper-segmentation`).
+    pub paper_segmentation: bool,
 }
+
+/// The words for [`RunOptions::paper_segmentation`] in the report and `run.json`.
+pub const PAPER_SEGMENTATION_TEXT: &str = "paper (radartrack segments each frame alone, as the paper does; \
+     the other methods use the temporal segmentation)";
 
 /// The words for [`RunOptions::platform_prior`] in the report and `run.json`.
 pub const PLATFORM_PRIOR_TEXT: &str = "platform (a UGV's travel lies along its body x axis, forward or reversing: \
@@ -310,7 +317,15 @@ pub(crate) fn run_world(
     let estimators = opts
         .methods
         .iter()
-        .map(|m| make_estimator(m, seed))
+        .map(|m| {
+            make_estimator_with(
+                m,
+                seed,
+                MethodSettings {
+                    paper_segmentation: opts.paper_segmentation,
+                },
+            )
+        })
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| fail(FailureCause::Method(Arc::new(e))))?;
     let mut pipeline = FramePipeline::new(&cfg, opts.front_end.clone(), estimators)

@@ -81,6 +81,8 @@ pub struct RunPlan {
     pub shard: Option<(usize, usize)>,
     /// The motion prior given to the methods, in words (`None`: none).
     pub prior: Option<String>,
+    /// `radartrack`'s segmentation when not the default, in words (`None`: the temporal one).
+    pub segmentation: Option<String>,
 }
 
 impl SuiteCheck {
@@ -106,6 +108,7 @@ impl SuiteCheck {
             v_max_m_s: self.first_axis.map(|a| a.v_max_m_s),
             shard: plan.shard,
             prior: plan.prior.clone(),
+            segmentation: plan.segmentation.clone(),
         }
     }
 }

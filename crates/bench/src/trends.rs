@@ -292,6 +292,7 @@ mod tests {
             v_max_m_s: None,
             shard: None,
             prior: None,
+            segmentation: None,
         }
     }
 

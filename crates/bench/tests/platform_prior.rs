@@ -24,11 +24,16 @@ fn a_ugv_gets_its_mount_axis_and_other_platforms_nothing() {
     }
 }
 
-/// (frames estimated, MAE m/s) of `method` on embedded scene `name`.
+/// (frames, frames estimated, MAE m/s) of `method` on embedded scene `name`.
 fn run(name: &str, method: &str, prior: bool) -> (usize, usize, f64) {
+    run_with(name, method, prior, false)
+}
+
+fn run_with(name: &str, method: &str, prior: bool, paper: bool) -> (usize, usize, f64) {
     let opts = RunOptions {
         methods: vec![method.into()],
         platform_prior: prior,
+        paper_segmentation: paper,
         ..Default::default()
     };
     let r = run_scene(&entry(name), &opts, &|_| {}).unwrap();
@@ -43,11 +48,19 @@ fn run(name: &str, method: &str, prior: bool) -> (usize, usize, f64) {
 
 #[test]
 fn the_axis_prior_estimates_two_static_points_among_a_mover_and_a_reversing_ugv() {
-    // Without the prior every frame of two static points is underdetermined (2 for 2 unknowns).
-    let (n, k, _) = run("refl_2static_1dynamic", "doppler-interp", false);
+    // Without the prior, one frame of two static points is underdetermined (2 for 2
+    // unknowns): the paper's single-frame segmentation estimates (almost) nothing; the
+    // temporal one waits until their drift confirms them (0.25 s), then estimates.
+    let (n, k, _) = run_with("refl_2static_1dynamic", "radartrack", false, true);
     assert!(k <= 1, "{k}/{n}");
+    let (n, k, mae) = run("refl_2static_1dynamic", "doppler-interp", false);
+    assert!(
+        k + 3 >= n && k < n && mae < 5e-3,
+        "{k}/{n} frames, MAE {mae}"
+    );
+    // With it the pair is redundant from the first frame.
     let (n, k, mae) = run("refl_2static_1dynamic", "doppler-interp", true);
-    assert!(k * 10 >= n * 9 && mae < 5e-3, "{k}/{n} frames, MAE {mae}");
+    assert!(k == n && mae < 5e-3, "{k}/{n} frames, MAE {mae}");
     // Reversing along the axis is motion, not a contradiction of the prior.
     let (n, k, mae) = run("stress_reverse", "doppler-lsq", true);
     assert!(k == n && mae < 5e-3, "{k}/{n} frames, MAE {mae}");

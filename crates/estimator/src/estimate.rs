@@ -252,6 +252,22 @@ pub enum NoEstimate {
         /// Consensus size required.
         needed: usize,
     },
+    /// Two disjoint groups of points are each consistent with one ego velocity and have the
+    /// same support over the last frames (`crate::temporal`): the points cannot say which
+    /// group is the static world.
+    #[error(
+        "ambiguous: {groups} disjoint groups of points with support {score} each, at {:.3} and {:.3} m/s",
+        speeds_m_s[0],
+        speeds_m_s[1]
+    )]
+    Ambiguous {
+        /// Groups tied for the best support.
+        groups: usize,
+        /// Their support (temporal segmentation score).
+        score: usize,
+        /// The speeds the best two groups imply (m/s).
+        speeds_m_s: [f64; 2],
+    },
     /// The fitted velocity moves the static points' azimuths unlike the previous frame shows
     /// (a mover in the static set, or a fake exact fit; `crate::tangential`).
     #[error(

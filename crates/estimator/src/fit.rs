@@ -18,6 +18,9 @@
 //!   and `E[χ²_s] = tr(S⁻¹MSMᵀ)` its expectation under the noise model (M the residual-maker;
 //!   = dof for weighted LS, ≥ dof for unweighted LS with unequal s_i), so residuals larger than
 //!   the noise explains widen it (never narrow it).
+//! - Exactly determined (dof = 0, only with [`FitOptions::allow_exact`]): no residual test and
+//!   no Birge ratio; the covariance uses `s_i² + σ_sys²`, the model error the residual test
+//!   would have allowed, since no residual can show it.
 //! - Pooled over frames ([`ResidualPool`], `docs/CRB.md` §5, eq. 11): one frame of a handful of
 //!   points has one or two residual degrees of freedom, too few to see a model error (floor
 //!   multipath blending two Doppler shifts in one cell, an unobserved v_z leaking through the
@@ -55,6 +58,10 @@ pub struct FitOptions {
     /// Scale the covariance by the Birge ratio `max(1, χ²/E[χ²])` (module docs); off where the points' σ is
     /// the exact error variance (argmax quantisation), which the residuals would count twice.
     pub birge: bool,
+    /// Accept an exactly determined fit (dof = 0: no residual test, no Birge ratio) — only
+    /// where something else is the redundant observation (the temporal segmentation's
+    /// confirmation, [`crate::segment::Segmentation::history_redundant`]).
+    pub allow_exact: bool,
 }
 
 impl Default for FitOptions {
@@ -66,6 +73,7 @@ impl Default for FitOptions {
             false_alarm: 1e-3,
             systematic_m_s: 1e-3,
             birge: true,
+            allow_exact: false,
         }
     }
 }
@@ -209,7 +217,8 @@ fn ill(cond: f64, limit: f64) -> NoEstimate {
     NoEstimate::IllConditioned { cond, limit }
 }
 
-/// Fit the velocity of `model` to `points` (module docs). Never panics; every `Ok` has dof ≥ 1,
+/// Fit the velocity of `model` to `points` (module docs). Never panics; every `Ok` has dof ≥ 1 (or 0 with
+/// [`FitOptions::allow_exact`]),
 /// passed the residual test and is finite.
 pub fn fit_velocity(
     points: &[PointSigma],
@@ -218,7 +227,7 @@ pub fn fit_velocity(
 ) -> Result<VelocityFit, NoEstimate> {
     let np = model.unknowns();
     let n = points.len();
-    if n <= np {
+    if n < np || (n == np && !opts.allow_exact) {
         return Err(too_few(n, np));
     }
     if points
@@ -284,7 +293,7 @@ pub fn fit_velocity(
     // A point whose effective variance is infinite at the fitted velocity (an elevated point
     // when the array measures no elevation, say) carries no information: it is not redundancy.
     let informative = s2.iter().filter(|s| **s < f64::MAX).count();
-    if informative <= np {
+    if informative < np || (informative == np && !opts.allow_exact) {
         return Err(too_few(informative, np));
     }
     let dof = informative - np;
@@ -295,7 +304,7 @@ pub fn fit_velocity(
         .map(|(r, s)| r * r / (s + opts.systematic_m_s.powi(2)))
         .sum();
     let limit = chi2_quantile(dof, opts.false_alarm);
-    if !(chi2_test <= limit) {
+    if dof > 0 && !(chi2_test <= limit) {
         return Err(NoEstimate::Underdetermined {
             points: n,
             unknowns: np,
@@ -303,13 +312,28 @@ pub fn fit_velocity(
             limit_per_dof: Some(limit / dof as f64),
         });
     }
+    // An exactly determined fit has no residual to show model error, so its covariance
+    // charges the allowance the residual test would have granted: s_i² + σ_sys².
+    let s2_cov: Vec<f64> = if dof == 0 {
+        s2.iter()
+            .map(|s| {
+                if *s < f64::MAX {
+                    s + opts.systematic_m_s.powi(2)
+                } else {
+                    *s
+                }
+            })
+            .collect()
+    } else {
+        s2.clone()
+    };
     let cov = if opts.weighted {
-        let w: Vec<f64> = s2.iter().map(|s| 1.0 / s).collect();
+        let w: Vec<f64> = s2_cov.iter().map(|s| 1.0 / s).collect();
         let wm = DMatrix::from_diagonal(&DVector::from_row_slice(&w));
         (h.transpose() * &wm * &h).try_inverse()
     } else {
         hth.clone().try_inverse().map(|inv| {
-            let sm = DMatrix::from_diagonal(&DVector::from_row_slice(&s2));
+            let sm = DMatrix::from_diagonal(&DVector::from_row_slice(&s2_cov));
             &inv * h.transpose() * sm * &h * &inv
         })
     }
@@ -341,7 +365,7 @@ pub fn fit_velocity(
             .filter(|e| e.is_finite() && *e > 0.0)
             .unwrap_or(dof as f64)
     };
-    let birge = if opts.birge {
+    let birge = if opts.birge && dof > 0 {
         (chi2_s / expected_chi2).max(1.0)
     } else {
         1.0
@@ -355,7 +379,7 @@ pub fn fit_velocity(
         model,
         velocity_m_s: v,
         param_cov: cov,
-        chi2_per_dof: chi2_s / dof as f64,
+        chi2_per_dof: if dof > 0 { chi2_s / dof as f64 } else { 0.0 },
         dof,
         normalised_residuals: resid.iter().zip(&s2).map(|(r, s)| r / s.sqrt()).collect(),
         chi2_s,
@@ -384,6 +408,46 @@ pub(crate) fn check_aliasing(speed_m_s: f64, v_max_m_s: f64) -> Result<(), NoEst
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_exact_fit_is_refused_unless_allowed_and_then_charges_the_model_allowance() {
+        let pts: Vec<PointSigma> = [(-0.4f64, 0.22), (0.5, 0.21)]
+            .iter()
+            .map(|&(az, vr)| PointSigma {
+                direction: [az.sin(), az.cos(), 0.0],
+                radial_velocity_m_s: vr,
+                sigma_vr_m_s: 1e-5,
+                sigma_ux: 0.0,
+                sigma_uz: 0.0,
+            })
+            .collect();
+        let opts = FitOptions::default();
+        assert!(matches!(
+            fit_velocity(&pts, VelocityModel::Planar, &opts),
+            Err(NoEstimate::Underdetermined { points: 2, .. })
+        ));
+        let exact = FitOptions {
+            allow_exact: true,
+            ..opts
+        };
+        let fit = fit_velocity(&pts, VelocityModel::Planar, &exact).unwrap();
+        assert_eq!(fit.dof, 0);
+        // Both radial velocities are reproduced exactly …
+        for p in &pts {
+            let u = p.direction;
+            let v = fit.velocity_m_s;
+            assert!((-(u[0] * v[0] + u[1] * v[1]) - p.radial_velocity_m_s).abs() < 1e-12);
+        }
+        // … and σ is set by the 1 mm/s allowance, not by the 0.01 mm/s noise: no residual
+        // could have shown a model error.
+        let s = fit.velocity().sigma_speed_m_s();
+        assert!(
+            s > 0.5 * opts.systematic_m_s && s < 10.0 * opts.systematic_m_s,
+            "{s}"
+        );
+        // One point for two unknowns stays refused.
+        assert!(fit_velocity(&pts[..1], VelocityModel::Planar, &exact).is_err());
+    }
 
     #[test]
     fn the_pool_widens_on_a_shared_model_error_and_not_on_noise() {

@@ -21,6 +21,7 @@ mod registry;
 mod segment;
 mod stats;
 mod tangential;
+mod temporal;
 
 pub use crb::{
     FrameCrb, PointSigma, VelocityModel, direction_cosine_crb, frame_crb, radial_velocity_crb_m_s,
@@ -39,6 +40,6 @@ pub use frontend::{
 pub use methods::imu::{ImuInit, ImuIntegration};
 pub use pipeline::{FrameOutcome, FramePipeline, MethodOutcome};
 pub use registry::{
-    METHOD_NAMES, MethodListError, RENAMED_METHODS, UnknownMethod, make_estimator,
-    parse_method_list,
+    METHOD_NAMES, MethodListError, MethodSettings, RENAMED_METHODS, UnknownMethod, make_estimator,
+    make_estimator_with, parse_method_list,
 };

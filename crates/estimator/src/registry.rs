@@ -42,6 +42,33 @@ pub struct UnknownMethod {
     pub known: String,
 }
 
+/// What a user can set of the methods beyond their names (`--paper-segmentation`, the Python
+/// package's `paper_segmentation`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct MethodSettings {
+    /// `radartrack` segments each frame alone, as the paper does, instead of with the temporal
+    /// segmentation the other segmenting methods use (`docs/PHYSICS.md` §5).
+    pub paper_segmentation: bool,
+}
+
+/// [`make_estimator`] with `settings`.
+pub fn make_estimator_with(
+    name: &str,
+    seed: u64,
+    settings: MethodSettings,
+) -> Result<Box<dyn SpeedEstimator>, UnknownMethod> {
+    if name == "radartrack" {
+        let params = crate::methods::radartrack::RadarTrackParams {
+            paper_segmentation: settings.paper_segmentation,
+            ..Default::default()
+        };
+        return Ok(Box::new(crate::methods::radartrack::RadarTrack::new(
+            params,
+        )));
+    }
+    make_estimator(name, seed)
+}
+
 /// Build the estimator called `name`; `seed` feeds the randomised ones (re-seeded per frame by
 /// mixing in the frame index, so results do not depend on processing order). No method needs
 /// the radar configuration up front: each reads it from its [`crate::FrameInput`].

@@ -68,6 +68,15 @@ pub(crate) struct Segmentation {
     pub speed_m_s: f64,
     /// The σ used for the gate (m/s).
     pub sigma_m_s: f64,
+    /// The planar ego velocity the static set implies (m/s, radar frame): `speed·(sin α, cos α)`.
+    pub velocity_xy_m_s: [f64; 2],
+    /// Static points confirmed by their position in an earlier frame (temporal segmentation,
+    /// [`crate::temporal`]; 0 for the single-frame rule).
+    pub confirmed: usize,
+    /// The static set has exactly as many points as unknowns and every one is confirmed over
+    /// the window: the history is the redundant observation, and the fit may be exactly
+    /// determined ([`crate::fit::FitOptions::allow_exact`]).
+    pub history_redundant: bool,
 }
 
 /// `v_r/cos φ` and θ of a point: its radial velocity projected into the azimuth plane.
@@ -236,6 +245,9 @@ pub(crate) fn segment(
         heading_known: prior_heading_rad.is_some(),
         speed_m_s: speed,
         sigma_m_s: sigma,
+        velocity_xy_m_s: [speed * alpha.sin(), speed * alpha.cos()],
+        confirmed: 0,
+        history_redundant: false,
     })
 }
 

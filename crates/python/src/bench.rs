@@ -196,6 +196,7 @@ pub(crate) fn bench<'py>(
         detector: detector_name(&fe.cfar.kind),
         shard: None,
         prior: None,
+        segmentation: None,
     };
     let opts = RunOptions {
         methods: builtins,

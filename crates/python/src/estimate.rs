@@ -5,8 +5,8 @@ use crate::array::frames_of;
 use crate::cfg::PyRadarConfig;
 use crate::errors::input;
 use egoradar_estimator::{
-    Estimate, FramePipeline, FrontEndConfig, METHOD_NAMES, MotionPrior, NoEstimate, SpeedEstimator,
-    make_estimator,
+    Estimate, FramePipeline, FrontEndConfig, METHOD_NAMES, MethodSettings, MotionPrior, NoEstimate,
+    SpeedEstimator, make_estimator_with,
 };
 use egoradar_radar::{AdcFrame, FrameShape, ImuSample, RadarConfig};
 use pyo3::prelude::*;
@@ -157,9 +157,10 @@ fn outcome_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict
 /// list entry per frame and method, `{"frame", "method", "status", "speed_m_s",
 /// "sigma_speed_m_s", "velocity_m_s": (vx, vy, vz | None) | None, "covariance_m2_s2": 3×3 |
 /// None, "heading_rad", "n_static"}`; `status` is `"ok"` or the reason there is no estimate.
-/// Frames are numbered from `first_frame` (their times follow from it). The GIL is released.
+/// Frames are numbered from `first_frame` (their times follow from it); `paper_segmentation`
+/// gives `radartrack` the paper's single-frame segmentation. The GIL is released.
 #[pyfunction]
-#[pyo3(signature = (adc, cfg, methods=None, imu=None, heading_prior_deg=None, seed=0, cfar="ca", first_frame=0, threads=None, axis_prior_deg=None))]
+#[pyo3(signature = (adc, cfg, methods=None, imu=None, heading_prior_deg=None, seed=0, cfar="ca", first_frame=0, threads=None, axis_prior_deg=None, paper_segmentation=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn estimate<'py>(
     py: Python<'py>,
@@ -173,6 +174,7 @@ pub(crate) fn estimate<'py>(
     first_frame: u64,
     threads: Option<usize>,
     axis_prior_deg: Option<f64>,
+    paper_segmentation: bool,
 ) -> PyResult<Bound<'py, PyList>> {
     let c = &cfg.inner;
     let names = match methods {
@@ -203,7 +205,7 @@ pub(crate) fn estimate<'py>(
     let frames = frames_of(adc, FrameShape::from(c), first_frame, "adc")?;
     let ests: Vec<Box<dyn SpeedEstimator>> = names
         .iter()
-        .map(|m| make_estimator(m, seed).map_err(input))
+        .map(|m| make_estimator_with(m, seed, MethodSettings { paper_segmentation }).map_err(input))
         .collect::<PyResult<_>>()?;
     let mut pipeline =
         FramePipeline::new(c, front_end(cfar)?, ests).map_err(|e| input(format!("cfg: {e}")))?;

@@ -83,6 +83,11 @@ pub struct RunArgs {
     /// the radar frame; UAV and handheld scenes get no prior).
     #[arg(long, value_enum, default_value_t = PriorArg::None)]
     pub prior: PriorArg,
+    /// `radartrack` segments each frame alone, as the paper does, instead of with the temporal
+    /// segmentation (static points confirmed by their drift over the last frames) that it and
+    /// the other segmenting methods use by default.
+    #[arg(long)]
+    pub paper_segmentation: bool,
     /// External estimator `NAME=COMMAND` (repeatable). Run once per scene as
     /// `sh -c 'COMMAND "$1"' NAME DIR` on a capture directory DIR holding only adc_data.bin,
     /// radar.cfg and imu.csv (also in $EGORADAR_CAPTURE_DIR); it prints CSV
@@ -186,6 +191,9 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         shard: shard_spec,
         prior: (r.prior == PriorArg::Platform)
             .then(|| egoradar_bench::PLATFORM_PRIOR_TEXT.to_string()),
+        segmentation: r
+            .paper_segmentation
+            .then(|| egoradar_bench::PAPER_SEGMENTATION_TEXT.to_string()),
     };
     let pre_meta = check.meta(&plan, Vec::new(), Vec::new());
     // The limits file and the baseline are checked before anything runs.
@@ -215,6 +223,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         rerun_dir: r.rerun.clone(),
         front_end: r.cfar.front_end(),
         platform_prior: r.prior == PriorArg::Platform,
+        paper_segmentation: r.paper_segmentation,
         ..Default::default()
     };
     // The total is known before anything runs: every scene's frames × the built-in methods,

@@ -14,7 +14,9 @@ use crate::fail::bad_input;
 use anyhow::Context;
 use clap::Args;
 use egoradar_bench::{MAX_SIDECAR_BYTES, RunRecorder, StagedCapture, TruthRow, read_truth_csv};
-use egoradar_estimator::{FramePipeline, MotionPrior, SpeedEstimator, make_estimator};
+use egoradar_estimator::{
+    FramePipeline, MethodSettings, MotionPrior, SpeedEstimator, make_estimator_with,
+};
 use egoradar_radar::read_imu_csv;
 use egoradar_radar::{
     AdcFrame, BinLayout, BinReader, ImuSample, OffsetBinaryCheck, PacketFrames, RadarConfig,
@@ -65,6 +67,10 @@ pub struct EstimateArgs {
     /// boresight toward +x: a UGV's body x axis in the radar frame, i.e. the mount's yaw).
     #[arg(long)]
     axis_prior_deg: Option<f64>,
+    /// `radartrack` segments each frame alone, as the paper does, instead of with the temporal
+    /// segmentation (static points confirmed by their drift over the last frames).
+    #[arg(long)]
+    paper_segmentation: bool,
     /// Seed of the randomised methods (kellner).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -279,7 +285,14 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
         .map(|m| match (*m, a.imu_start_velocity) {
             ("imu", Some(v)) => Box::new(egoradar_estimator::ImuIntegration::with_known_start(v))
                 as Box<dyn SpeedEstimator>,
-            _ => make_estimator(m, a.seed).expect("names come from METHOD_NAMES"),
+            _ => make_estimator_with(
+                m,
+                a.seed,
+                MethodSettings {
+                    paper_segmentation: a.paper_segmentation,
+                },
+            )
+            .expect("names come from METHOD_NAMES"),
         })
         .collect();
     let mut pipeline = FramePipeline::new(&cfg, a.cfar.front_end(), ests)

@@ -20,7 +20,7 @@ use crate::estimate::{Estimate, FrameInput, NoEstimate, SpeedEstimator};
 use crate::fit::{FitOptions, ResidualPool, choose_model, fit_velocity};
 use crate::freq::{dtft, flatten_envelope, quinn2};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, Point};
-use crate::segment::{SegmentParams, segment};
+use crate::segment::SegmentParams;
 
 /// How a Doppler baseline measures each point's radial velocity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,6 +39,7 @@ pub(crate) struct DopplerBaseline {
     pub segment: SegmentParams,
     cache: FrontEndCache,
     pool: ResidualPool,
+    segmenter: super::Segmenter,
 }
 
 impl DopplerBaseline {
@@ -49,6 +50,7 @@ impl DopplerBaseline {
             segment: SegmentParams::default(),
             cache: FrontEndCache::new(FrontEndConfig::default()),
             pool: ResidualPool::default(),
+            segmenter: super::Segmenter::default(),
         }
     }
 }
@@ -106,7 +108,7 @@ impl SpeedEstimator for DopplerBaseline {
         let kind = self.kind;
         let params = self.segment.clone();
         let p = self.cache.product(input)?;
-        let seg = segment(&p.points, &p.timing, input.heading_prior_rad(), &params)?;
+        let seg = self.segmenter.segment(p, input.t_s, input.prior, &params)?;
         let bin = p.timing.velocity_bin_m_s;
         let pts: Vec<PointSigma> = seg
             .static_idx
@@ -131,6 +133,7 @@ impl SpeedEstimator for DopplerBaseline {
         let opts = FitOptions {
             // Argmax: σ is the exact quantisation variance; residuals would count it twice.
             birge: kind != DopplerKind::Argmax,
+            allow_exact: seg.history_redundant,
             ..FitOptions::default()
         };
         let mut fit = fit_velocity(&pts, model, &opts)?;

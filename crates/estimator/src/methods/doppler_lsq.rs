@@ -31,7 +31,7 @@ use crate::estimate::{Estimate, FrameInput, NoEstimate, SpeedEstimator};
 use crate::fit::{FitOptions, ResidualPool, VelocityFit, choose_model, fit_velocity};
 use crate::freq::{TimedSample, ml_chirp_fit};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, Point, estimate_angle};
-use crate::segment::{SegmentParams, segment};
+use crate::segment::SegmentParams;
 use crate::tangential::{PreviousPoints, azimuth_residuals, residual_spread};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -80,6 +80,7 @@ pub(crate) struct DopplerLsq {
     cache: FrontEndCache,
     prev: Option<PreviousPoints>,
     pool: ResidualPool,
+    segmenter: super::Segmenter,
 }
 
 impl Default for DopplerLsq {
@@ -89,6 +90,7 @@ impl Default for DopplerLsq {
             cache: FrontEndCache::new(FrontEndConfig::default()),
             prev: None,
             pool: ResidualPool::default(),
+            segmenter: super::Segmenter::default(),
         }
     }
 }
@@ -191,12 +193,14 @@ pub(crate) fn measure_point(
 }
 
 /// Huber IRLS of `v_r,i = −û_i·v` with angle-noise weighting (module docs, steps 3–4), through
-/// [`crate::fit::fit_velocity`]. An empty or too small set is `NoEstimate::Underdetermined`.
+/// [`crate::fit::fit_velocity`]. An empty or too small set is `NoEstimate::Underdetermined`;
+/// an exactly determined one too, unless `allow_exact` (the history is its redundancy).
 pub(crate) fn robust_velocity(
     ms: &[PointMeasurement],
     model: VelocityModel,
     huber_k: f64,
     max_cond: f64,
+    allow_exact: bool,
 ) -> Result<VelocityFit, NoEstimate> {
     let pts: Vec<PointSigma> = ms.iter().map(PointMeasurement::sigma).collect();
     fit_velocity(
@@ -205,6 +209,7 @@ pub(crate) fn robust_velocity(
         &FitOptions {
             huber_k: Some(huber_k),
             max_cond,
+            allow_exact,
             ..FitOptions::default()
         },
     )
@@ -222,12 +227,9 @@ impl SpeedEstimator for DopplerLsq {
         let mut keep = PreviousPoints::default();
         keep.set(input.t_s, &p.points);
         let prev = self.prev.replace(keep);
-        let seg = segment(
-            &p.points,
-            &p.timing,
-            input.heading_prior_rad(),
-            &prm.segment,
-        )?;
+        let seg = self
+            .segmenter
+            .segment(p, input.t_s, input.prior, &prm.segment)?;
         let ms: Vec<PointMeasurement> = seg
             .static_idx
             .iter()
@@ -239,7 +241,8 @@ impl SpeedEstimator for DopplerLsq {
             input.heading_prior_rad(),
             prm.min_elevation_spread_rad,
         );
-        let mut fit = robust_velocity(&ms, model, prm.huber_k, prm.max_cond)?;
+        let mut fit =
+            robust_velocity(&ms, model, prm.huber_k, prm.max_cond, seg.history_redundant)?;
         self.pool.widen(&mut fit);
         let v = fit.velocity_m_s;
         if let (Some(gate), Some(pr)) = (prm.tangential_gate_rad, &prev)
@@ -279,7 +282,7 @@ mod tests {
             VelocityModel::KnownHeading(0.1),
         ] {
             assert!(matches!(
-                robust_velocity(&[], model, 1.345, 1e4),
+                robust_velocity(&[], model, 1.345, 1e4, false),
                 Err(NoEstimate::Underdetermined { points: 0, .. })
             ));
         }

@@ -9,6 +9,42 @@ pub(crate) mod radartrack;
 use crate::estimate::{FrameInput, MotionPrior, NoEstimate};
 use crate::frontend::{FrontEnd, FrontEndConfig, FrontEndProduct};
 
+/// How a method labels its points static or dynamic.
+#[derive(Debug, Clone)]
+pub(crate) enum Segmenter {
+    /// The temporal segmentation ([`crate::temporal`]), the default.
+    Temporal(Box<crate::temporal::TemporalSegmenter>),
+    /// The single-frame segmentation of the paper ([`crate::segment::segment`]).
+    SingleFrame,
+}
+
+impl Default for Segmenter {
+    fn default() -> Self {
+        Segmenter::Temporal(Box::default())
+    }
+}
+
+impl Segmenter {
+    /// Segment the frame at `t_s` whose front-end product is `front`.
+    pub(crate) fn segment(
+        &mut self,
+        front: &FrontEndProduct,
+        t_s: f64,
+        prior: Option<MotionPrior>,
+        params: &crate::segment::SegmentParams,
+    ) -> Result<crate::segment::Segmentation, NoEstimate> {
+        match self {
+            Segmenter::Temporal(t) => t.segment(front, t_s, prior, params),
+            Segmenter::SingleFrame => crate::segment::segment(
+                &front.points,
+                &front.timing,
+                prior.map(|p| p.angle_rad()),
+                params,
+            ),
+        }
+    }
+}
+
 /// A method's own front end, used when the caller shares none.
 #[derive(Debug, Default)]
 pub(crate) struct FrontEndCache {

@@ -3,7 +3,10 @@
 //! 1–2. Segmentation and heading: [`crate::segment`] (mode of v̂ within k·σ, pair formula → tan α).
 //! 3. Range bins within ±`bin_window` of static points whose range-profile SNR is above the
 //!    `snr_percentile`-th percentile, kept only if one phasor dominates their Doppler spectrum
-//!    (strongest peak over the next one outside ±2 bins ≥ `dominance_ratio_db`).
+//!    (strongest peak over the next one outside ±2 bins ≥ `dominance_ratio_db`) and — with
+//!    the temporal segmentation — that phasor's Doppler is a static point's at its angle
+//!    (within the segmentation's 3σ gate; a mover passing within the bin window otherwise
+//!    lends its phase to the ego speed).
 //! 4. Phase of each bin: the 8-channel azimuth row beamformed toward the bin's angle, TX3's slot
 //!    brought to TX1's time with the bin's Doppler; unwrapped **two-sided** (each step wrapped
 //!    into (−π, π]) across same-TX chirps; Θ_l by central differences over the loop period T.
@@ -43,7 +46,7 @@ use crate::estimate::{
 use crate::fit::{ResidualPool, check_aliasing};
 use crate::frontend::{FrontEndConfig, FrontEndProduct, estimate_angle};
 use crate::quartic::speed_from_sample;
-use crate::segment::{SegmentParams, segment};
+use crate::segment::SegmentParams;
 use crate::stats::{histogram, kde_mode, percentile, silverman_bandwidth};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -62,6 +65,9 @@ pub(crate) struct RadarTrackParams {
     pub dominance_ratio_db: f64,
     /// Lower bound of the KDE bandwidth (m/s).
     pub min_bandwidth_m_s: f64,
+    /// Segment each frame alone, as the paper does (`--paper-segmentation`), instead of the
+    /// temporal segmentation ([`crate::temporal`]).
+    pub paper_segmentation: bool,
 }
 
 impl Default for RadarTrackParams {
@@ -72,6 +78,7 @@ impl Default for RadarTrackParams {
             snr_percentile: 95.0,
             dominance_ratio_db: 12.0,
             min_bandwidth_m_s: 1e-4,
+            paper_segmentation: false,
         }
     }
 }
@@ -83,14 +90,29 @@ pub(crate) struct RadarTrack {
     pub params: RadarTrackParams,
     cache: FrontEndCache,
     pool: ResidualPool,
+    segmenter: super::Segmenter,
 }
 
 impl Default for RadarTrack {
     fn default() -> Self {
+        RadarTrack::new(RadarTrackParams::default())
+    }
+}
+
+impl RadarTrack {
+    /// RadarTrack with `params`; the segmentation is the paper's single-frame one when
+    /// `params.paper_segmentation`, else the temporal one.
+    pub(crate) fn new(params: RadarTrackParams) -> Self {
+        let segmenter = if params.paper_segmentation {
+            super::Segmenter::SingleFrame
+        } else {
+            super::Segmenter::default()
+        };
         RadarTrack {
-            params: RadarTrackParams::default(),
+            params,
             cache: FrontEndCache::new(FrontEndConfig::default()),
             pool: ResidualPool::default(),
+            segmenter,
         }
     }
 }
@@ -150,12 +172,9 @@ impl SpeedEstimator for RadarTrack {
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate> {
         let prm = self.params.clone();
         let p = self.cache.product(input)?;
-        let seg = segment(
-            &p.points,
-            &p.timing,
-            input.heading_prior_rad(),
-            &prm.segment,
-        )?;
+        let seg = self
+            .segmenter
+            .segment(p, input.t_s, input.prior, &prm.segment)?;
         let alpha = seg.heading_rad;
         let (k_lo, k_hi) = p.bin_range;
         // 3. Candidate bins.
@@ -197,6 +216,19 @@ impl SpeedEstimator for RadarTrack {
             };
             if r.fold != 0 {
                 continue;
+            }
+            // With the temporal segmentation, a bin near a static point whose dominant
+            // phasor is not static (a mover that came within the bin window in range) is left
+            // out: its Doppler must be the static points' at its angle, within the
+            // segmentation's 3σ gate. The paper's pipeline has no such test.
+            if !prm.paper_segmentation {
+                let (el, az) = (r.angle.elevation_rad, r.angle.azimuth_rad);
+                let v = seg.velocity_xy_m_s;
+                let expected = -el.cos() * (az.sin() * v[0] + az.cos() * v[1]);
+                let measured = p.timing.velocity_of_cycles(r.f_cycles);
+                if !((measured - expected).abs() <= 3.0 * seg.sigma_m_s) {
+                    continue;
+                }
             }
             let f_ref = r.f_cycles;
             // 4. Beamformed same-TX series of the azimuth row, unwrapped two-sided.
@@ -318,6 +350,13 @@ impl SpeedEstimator for RadarTrack {
             &mut self.pool,
         )
         .max(crb);
+        // An exactly determined static set (confirmed by the history) has no redundancy to
+        // show model error: charge the fit's allowance σ_sys, as `fit_velocity` does.
+        let sigma = if seg.history_redundant {
+            sigma.hypot(crate::fit::FitOptions::default().systematic_m_s)
+        } else {
+            sigma
+        };
         let u = heading_unit(alpha);
         let mut cov = [[0.0; 3]; 3];
         for i in 0..2 {

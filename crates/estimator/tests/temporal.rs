@@ -1,0 +1,166 @@
+//! The temporal segmentation (`docs/PHYSICS.md` §5): what it recovers that one frame cannot,
+//! and what it refuses because no radar point can tell.
+
+mod common;
+
+use common::*;
+use egoradar_estimator::{
+    FrameInput, FrontEnd, FrontEndConfig, MethodSettings, MotionPrior, NoEstimate,
+    frame_mid_time_s, make_estimator, make_estimator_with,
+};
+use nalgebra::Vector3;
+
+/// A mover at `p0` (m, radar frame at t = 0) with ground velocity `v` (m/s).
+fn mover(p0: [f64; 3], v: [f64; 3]) -> Target {
+    Target {
+        p0: Vector3::from(p0),
+        v: Vector3::from(v),
+        amp: 100.0,
+        phase: 0.7,
+    }
+}
+
+/// Run `methods` over `frames` frames of `scene`; per method the outcome of every frame.
+fn run(
+    scene: &Scene,
+    frames: u64,
+    prior: Option<MotionPrior>,
+    methods: &[(&str, MethodSettings)],
+) -> Vec<Vec<Result<f64, NoEstimate>>> {
+    let cfg = paper_cfg();
+    let mut fe = FrontEnd::new(&cfg, FrontEndConfig::default()).unwrap();
+    let mut est: Vec<_> = methods
+        .iter()
+        .map(|(m, s)| make_estimator_with(m, 7, *s).unwrap())
+        .collect();
+    let mut out = vec![Vec::new(); methods.len()];
+    for f in 0..frames {
+        let frame = synth_frame(&cfg, scene, f, 0);
+        let prod = fe.process(&frame).unwrap();
+        let input = FrameInput::new(&frame, &cfg)
+            .with_front_end(&prod)
+            .with_motion_prior(prior);
+        assert!((input.t_s - frame_mid_time_s(&cfg, f)).abs() < 1e-12);
+        for (k, e) in est.iter_mut().enumerate() {
+            out[k].push(e.estimate(&input).map(|e| e.speed_m_s));
+        }
+    }
+    out
+}
+
+#[test]
+fn two_static_points_among_two_movers_are_found_once_their_drift_confirms_them() {
+    // Two corners and two robot cars crossing at 0.4 and 0.3 m/s: four points, no three of
+    // which agree on one velocity, so one frame has no redundant consistent set.
+    let scene = Scene::moving(
+        0.25,
+        0.0,
+        vec![
+            Target::static_at(4.5, -25.0, 100.0),
+            Target::static_at(5.5, 20.0, 100.0),
+            mover([1.5, 3.5, 0.0], [-0.4, 0.0, 0.0]),
+            mover([-1.8, 6.5, 0.0], [0.3, -0.1, 0.0]),
+        ],
+    );
+    let plain = MethodSettings::default();
+    let paper = MethodSettings {
+        paper_segmentation: true,
+    };
+    let out = run(
+        &scene,
+        10,
+        None,
+        &[
+            ("doppler-interp", plain),
+            ("radartrack", plain),
+            ("radartrack", paper),
+        ],
+    );
+    let truth = truth_speed(&scene);
+    for (name, rows) in [("doppler-interp", &out[0]), ("radartrack", &out[1])] {
+        // The window is 0.25 s at least before a two-point set counts as redundant.
+        for (f, r) in rows.iter().enumerate().skip(4) {
+            let s = r
+                .as_ref()
+                .unwrap_or_else(|e| panic!("{name}, frame {f}: {e}"));
+            assert!(
+                (s - truth).abs() < 5e-3,
+                "{name}, frame {f}: {s} vs {truth}"
+            );
+        }
+        // Before that the pair is exactly determined and refused, never guessed.
+        assert!(rows[0].is_err(), "{name}, frame 0: {:?}", rows[0]);
+    }
+    // The paper's single-frame segmentation finds no redundant set in any frame.
+    for (f, r) in out[2].iter().enumerate() {
+        assert!(r.is_err(), "paper segmentation, frame {f}: {r:?}");
+    }
+}
+
+#[test]
+fn one_static_point_along_an_axis_prior_is_confirmed_and_crossing_movers_are_not() {
+    // stress_movers_outnumber's shape: one corner, three movers crossing the view. Along the
+    // UGV's axis one static point fixes the speed; the history makes it redundant.
+    let scene = Scene::moving(
+        0.25,
+        0.0,
+        vec![
+            Target::static_at(5.0, 4.0, 100.0),
+            mover([1.5, 3.5, 0.0], [-0.35, 0.02, 0.0]),
+            mover([-1.5, 6.0, 0.0], [0.3, 0.05, 0.0]),
+            mover([-1.2, 4.5, 0.0], [0.9, -0.2, 0.0]),
+        ],
+    );
+    let out = run(
+        &scene,
+        10,
+        Some(MotionPrior::Axis(0.0)),
+        &[("doppler-interp", MethodSettings::default())],
+    );
+    let truth = truth_speed(&scene);
+    let mut ok = 0;
+    for (f, r) in out[0].iter().enumerate() {
+        match r {
+            Ok(s) => {
+                assert!((s - truth).abs() < 5e-3, "frame {f}: {s} vs {truth}");
+                ok += 1;
+            }
+            Err(e) => assert!(f < 4, "frame {f}: {e}"),
+        }
+    }
+    assert!(ok >= 6, "{ok} of 10 frames");
+}
+
+#[test]
+fn a_mover_on_the_axis_against_one_static_point_is_ambiguous_not_guessed() {
+    // refl_1static_1dynamic's shape: a car coming head-on along the radar's line of travel is,
+    // in the radar frame, a static point at another ego speed — and stays one frame after
+    // frame. Against a single corner no point can say which is the world.
+    let scene = Scene::moving(
+        0.25,
+        0.0,
+        vec![
+            Target::static_at(5.0, -6.0, 100.0),
+            mover([0.6, 6.0, 0.0], [0.0, -0.3, 0.0]),
+        ],
+    );
+    let out = run(
+        &scene,
+        10,
+        Some(MotionPrior::Axis(0.0)),
+        &[("doppler-interp", MethodSettings::default())],
+    );
+    for (f, r) in out[0].iter().enumerate() {
+        assert!(r.is_err(), "frame {f}: {r:?}");
+    }
+    assert!(
+        out[0]
+            .iter()
+            .skip(4)
+            .all(|r| matches!(r, Err(NoEstimate::Ambiguous { .. }))),
+        "{:?}",
+        out[0]
+    );
+    // And the factory without settings is the temporal segmentation too.
+    let _ = make_estimator("radartrack", 1).unwrap();
+}
