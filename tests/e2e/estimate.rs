@@ -132,6 +132,29 @@ fn estimate_writes_rows_and_mae() {
     assert_eq!(text.lines().count(), 1 + 3 * 6);
     let imu = text.lines().find(|l| l.contains(",imu,")).unwrap();
     assert!(imu.contains(",imu,,,,,,,,no imu data"), "{imu}");
+    // The paper's single-frame segmentation for radartrack: on this clean scene (three static
+    // points, no mover) it finds the same static set, so the same speed in every frame.
+    let paper = egoradar(&[
+        "estimate",
+        tmp.path().to_str().unwrap(),
+        "--method",
+        "radartrack",
+        "--paper-segmentation",
+    ]);
+    assert!(
+        paper.status.success(),
+        "{}",
+        String::from_utf8_lossy(&paper.stderr)
+    );
+    let rt = |t: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| l.contains(",radartrack,"))
+            .map(|l| l.split(',').nth(2).unwrap().to_string())
+            .collect()
+    };
+    let paper_text = String::from_utf8(paper.stdout).unwrap();
+    assert_eq!(rt(&paper_text).len(), 3);
+    assert_eq!(rt(&paper_text), rt(&text), "{paper_text}");
     // The OS-CFAR detector finds the same clean scene's points: same speeds within 1 mm/s.
     let os = egoradar(&[
         "estimate",

@@ -607,7 +607,7 @@ mod tests {
     /// Runs whose methods were told different priors are neither compared nor merged, and the
     /// report says which prior was given.
     #[test]
-    fn a_prior_is_recorded_and_runs_with_other_priors_are_not_paired() {
+    fn a_prior_and_the_segmentation_are_recorded_and_runs_that_differ_are_not_paired() {
         let base = RunMeta {
             suite: "t".into(),
             seed: None,
@@ -641,6 +641,24 @@ mod tests {
         assert_eq!(back, with);
         assert!(render_report(&[], &with).contains("Prior given to the methods: platform ("));
         assert!(!render_report(&[], &base).contains("Prior given"));
+        // The same for radartrack's segmentation.
+        let paper = RunMeta {
+            segmentation: Some(crate::PAPER_SEGMENTATION_TEXT.to_string()),
+            ..base.clone()
+        };
+        let e = crate::check_compatible("base", &base, &paper)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("run with temporal segmentation, this run with paper"),
+            "{e}"
+        );
+        assert!(
+            !json.contains("segmentation"),
+            "absent when temporal: {json}"
+        );
+        assert!(render_report(&[], &paper).contains("Segmentation: paper (radartrack"));
+        assert!(!render_report(&[], &base).contains("Segmentation:"));
     }
 
     /// A suite that mixes radars bands each row by its own scene's Doppler bin, and counts an
