@@ -109,6 +109,19 @@ pub(crate) fn pair_heading(points: &[Point], idx: &[usize], params: &SegmentPara
     circular_mode(&betas, &weights, 2.0 * params.heading_bandwidth_rad).map(|b| b / 2.0)
 }
 
+/// The points a segmentation considers: unfolded, within the azimuth limit, with a finite
+/// radial velocity.
+pub(crate) fn candidates(points: &[Point], params: &SegmentParams) -> Vec<usize> {
+    (0..points.len())
+        .filter(|&i| {
+            let p = &points[i];
+            p.doppler_fold == 0
+                && p.azimuth_rad.abs() <= params.max_abs_azimuth_rad
+                && p.radial_velocity_m_s.is_finite()
+        })
+        .collect()
+}
+
 /// Segment `points` into static and dynamic, with a heading prior or the pair heading.
 pub(crate) fn segment(
     points: &[Point],
@@ -121,14 +134,7 @@ pub(crate) fn segment(
     }
     let mut labels = vec![PointLabel::Excluded; points.len()];
     let folded = points.iter().filter(|p| p.doppler_fold != 0).count();
-    let cand: Vec<usize> = (0..points.len())
-        .filter(|&i| {
-            let p = &points[i];
-            p.doppler_fold == 0
-                && p.azimuth_rad.abs() <= params.max_abs_azimuth_rad
-                && p.radial_velocity_m_s.is_finite()
-        })
-        .collect();
+    let cand = candidates(points, params);
     let dof = if prior_heading_rad.is_some() { 1 } else { 2 };
     let alias_err = || NoEstimate::AliasingSuspected {
         n_points: folded,

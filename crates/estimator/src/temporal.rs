@@ -67,7 +67,7 @@
 use crate::crb::point_bound;
 use crate::estimate::{MotionPrior, NoEstimate, PointLabel};
 use crate::frontend::FrontEndProduct;
-use crate::segment::{SegmentParams, Segmentation, segment, wrap_pi};
+use crate::segment::{SegmentParams, Segmentation, candidates, segment, wrap_pi};
 use std::collections::VecDeque;
 
 /// Distinct objects ([`support`]) that must agree on a non-zero turn before the confirmation
@@ -300,14 +300,7 @@ impl TemporalSegmenter {
         {
             return Err(e.clone());
         }
-        let cand: Vec<usize> = (0..points.len())
-            .filter(|&i| {
-                let p = &points[i];
-                p.doppler_fold == 0
-                    && p.azimuth_rad.abs() <= params.max_abs_azimuth_rad
-                    && p.radial_velocity_m_s.is_finite()
-            })
-            .collect();
+        let cand = candidates(points, params);
         let alpha = prior.map(|p| p.angle_rad());
         let unknowns = if alpha.is_some() { 1 } else { 2 };
         // Planar direction û_h = cos φ (sin θ, cos θ) of each point.
