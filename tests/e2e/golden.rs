@@ -268,7 +268,7 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
             ),
             (
                 "report.md",
-                "54574a570566351f1f9f9a870582a54dd55419703143a9834b06ba1f7a1fbdd4",
+                "bc738d50036c084d42de104b61c7b3b247984837ca75d07545db0017312b0175",
             ),
             (
                 "run.json",

@@ -109,6 +109,24 @@ pub(crate) fn methods_section(methods: &[String]) -> String {
         };
         out.push_str(&format!("- `{m}`: {what}.\n"));
     }
+    if methods.iter().any(|m| {
+        [
+            "radartrack",
+            "doppler-argmax",
+            "doppler-interp",
+            "doppler-lsq",
+        ]
+        .contains(&m.as_str())
+    }) {
+        out.push_str(
+            "\nStatic points: `radartrack`, `doppler-argmax`, `doppler-interp` and `doppler-lsq` label them with the temporal \
+             segmentation — hypotheses from every minimal subset, inliers counted once per object, and a static point confirmed \
+             only where its position in the frames of the last 0.5 s moved as the ego motion predicts (docs/PHYSICS.md §5). \
+             Exactly as many confirmed objects as unknowns is accepted, the history being the redundant check; two disjoint \
+             groups with the same support are reported `ambiguous`, never guessed. With `--paper-segmentation` (stated above when \
+             used) `radartrack` segments each frame alone, as the paper does.\n",
+        );
+    }
     out.push_str(&format!(
         "\nFindings: a method *wins* a group only when it estimates ≥ {:.0} % of the group's frames and its MAE lead over every \
          other such method lies beyond the 95 % confidence interval of the paired MAE difference (percentile bootstrap over the \
