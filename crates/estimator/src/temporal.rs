@@ -82,6 +82,10 @@ pub(crate) struct TemporalParams {
     /// Frames back to the frame the confirmation compares with (5 = 0.5 s at 10 frames/s: a
     /// 0.1 m/s tangential difference is then 5 cm, several times the position σ at 5 m).
     pub window_frames: usize,
+    /// Oldest frame the window keeps (s; 1 s: twice the window at 10 frames/s, so a dropped
+    /// frame or two keeps it, and a longer gap, over which the velocity may have changed
+    /// beyond the displacement model, starts it afresh).
+    pub max_window_s: f64,
     /// Gate `g` of the Doppler and position tests, in σ.
     pub gate_sigmas: f64,
     /// Model-error allowance of the radial velocity, in Doppler bins (¼ bin: the floor of the
@@ -109,6 +113,7 @@ impl Default for TemporalParams {
     fn default() -> Self {
         TemporalParams {
             window_frames: 5,
+            max_window_s: 1.0,
             gate_sigmas: 3.0,
             model_sigma_bins: 0.25,
             angle_model_rad: 4e-3,
@@ -234,6 +239,15 @@ impl TemporalSegmenter {
     ) -> Result<Segmentation, NoEstimate> {
         self.velocity_bin_m_s = front.timing.velocity_bin_m_s;
         self.segment_params = params.clone();
+        // The window is the last `window_frames` frames, none older than `max_window_s` and
+        // none later than this one (a gap in the capture, or frames given out of order,
+        // start it afresh).
+        let max_window_s = self.params.max_window_s;
+        self.history
+            .retain(|r| t_s - r.t_s <= max_window_s && r.t_s <= t_s);
+        let suspect_s = self.params.suspect_s;
+        self.suspects
+            .retain(|s| t_s - s.t_s <= suspect_s && s.t_s <= t_s);
         let out = self.segment_inner(front, t_s, prior, params);
         let velocity = out.as_ref().ok().map(|s| s.velocity_xy_m_s);
         if let Ok(seg) = &out {
@@ -248,8 +262,6 @@ impl TemporalSegmenter {
                 }
             }
         }
-        let suspect_s = self.params.suspect_s;
-        self.suspects.retain(|s| t_s - s.t_s <= suspect_s);
         let points = front
             .points
             .iter()
@@ -501,6 +513,11 @@ impl TemporalSegmenter {
         let mut labels = vec![PointLabel::Excluded; points.len()];
         for &i in &cand {
             labels[i] = PointLabel::Dynamic;
+        }
+        // An inlier left out for want of confirmation is not known to move: excluded, not
+        // dynamic (and no suspect).
+        for &i in &best.inliers {
+            labels[i] = PointLabel::Excluded;
         }
         for &i in &static_idx {
             labels[i] = PointLabel::Static;

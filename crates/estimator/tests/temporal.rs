@@ -27,6 +27,16 @@ fn run(
     prior: Option<MotionPrior>,
     methods: &[(&str, MethodSettings)],
 ) -> Vec<Vec<Result<f64, NoEstimate>>> {
+    run_frames(scene, &(0..frames).collect::<Vec<_>>(), prior, methods)
+}
+
+/// [`run`] over the frame indices `frames`, in that order.
+fn run_frames(
+    scene: &Scene,
+    frames: &[u64],
+    prior: Option<MotionPrior>,
+    methods: &[(&str, MethodSettings)],
+) -> Vec<Vec<Result<f64, NoEstimate>>> {
     let cfg = paper_cfg();
     let mut fe = FrontEnd::new(&cfg, FrontEndConfig::default()).unwrap();
     let mut est: Vec<_> = methods
@@ -34,7 +44,7 @@ fn run(
         .map(|(m, s)| make_estimator_with(m, 7, *s).unwrap())
         .collect();
     let mut out = vec![Vec::new(); methods.len()];
-    for f in 0..frames {
+    for &f in frames {
         let frame = synth_frame(&cfg, scene, f, 0);
         let prod = fe.process(&frame).unwrap();
         let input = FrameInput::new(&frame, &cfg)
@@ -94,6 +104,41 @@ fn two_static_points_among_two_movers_are_found_once_their_drift_confirms_them()
     // The paper's single-frame segmentation finds no redundant set in any frame.
     for (f, r) in out[2].iter().enumerate() {
         assert!(r.is_err(), "paper segmentation, frame {f}: {r:?}");
+    }
+}
+
+#[test]
+fn a_gap_in_the_capture_starts_the_history_afresh() {
+    // The two-static-points scene, frames 0–5, then a 3.5 s gap, then frames 40–47: the frames
+    // before the gap confirm nothing after it (their displacement model does not span a gap),
+    // so the exactly determined pair waits for 0.25 s of new history again.
+    let scene = Scene::moving(
+        0.25,
+        0.0,
+        vec![
+            Target::static_at(4.5, -25.0, 100.0),
+            Target::static_at(5.5, 20.0, 100.0),
+            mover([1.5, 3.5, 0.0], [-0.4, 0.0, 0.0]),
+            mover([-1.8, 6.5, 0.0], [0.3, -0.1, 0.0]),
+        ],
+    );
+    let frames: Vec<u64> = (0..6).chain(40..48).collect();
+    let out = run_frames(
+        &scene,
+        &frames,
+        None,
+        &[("doppler-interp", MethodSettings::default())],
+    );
+    let truth = truth_speed(&scene);
+    let r: Vec<_> = frames.iter().zip(&out[0]).collect();
+    assert!(r[4].1.is_ok() && r[5].1.is_ok(), "before the gap: {r:?}");
+    assert!(
+        r[6].1.is_err() && r[7].1.is_err(),
+        "just after the gap: {r:?}"
+    );
+    for (f, x) in &r[10..] {
+        let s = x.as_ref().unwrap_or_else(|e| panic!("frame {f}: {e}"));
+        assert!((s - truth).abs() < 5e-3, "frame {f}: {s}");
     }
 }
 
