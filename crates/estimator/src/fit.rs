@@ -60,7 +60,7 @@ pub struct FitOptions {
     pub birge: bool,
     /// Accept an exactly determined fit (dof = 0: no residual test, no Birge ratio) — only
     /// where something else is the redundant observation (the temporal segmentation's
-    /// confirmation, [`crate::segment::Segmentation::history_redundant`]).
+    /// confirmation, `Segmentation::history_redundant` in `segment.rs`).
     pub allow_exact: bool,
 }
 
