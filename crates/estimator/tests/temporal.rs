@@ -58,11 +58,10 @@ fn run_frames(
     out
 }
 
-#[test]
-fn two_static_points_among_two_movers_are_found_once_their_drift_confirms_them() {
-    // Two corners and two robot cars crossing at 0.4 and 0.3 m/s: four points, no three of
-    // which agree on one velocity, so one frame has no redundant consistent set.
-    let scene = Scene::moving(
+/// Two corners and two robot cars crossing at 0.4 and 0.3 m/s: four points, no three of which
+/// agree on one velocity, so one frame has no redundant consistent set.
+fn two_static_two_movers() -> Scene {
+    Scene::moving(
         0.25,
         0.0,
         vec![
@@ -71,7 +70,12 @@ fn two_static_points_among_two_movers_are_found_once_their_drift_confirms_them()
             mover([1.5, 3.5, 0.0], [-0.4, 0.0, 0.0]),
             mover([-1.8, 6.5, 0.0], [0.3, -0.1, 0.0]),
         ],
-    );
+    )
+}
+
+#[test]
+fn two_static_points_among_two_movers_are_found_once_their_drift_confirms_them() {
+    let scene = two_static_two_movers();
     let plain = MethodSettings::default();
     let paper = MethodSettings {
         paper_segmentation: true,
@@ -112,16 +116,7 @@ fn a_gap_in_the_capture_starts_the_history_afresh() {
     // The two-static-points scene, frames 0–5, then a 3.5 s gap, then frames 40–47: the frames
     // before the gap confirm nothing after it (their displacement model does not span a gap),
     // so the exactly determined pair waits for 0.25 s of new history again.
-    let scene = Scene::moving(
-        0.25,
-        0.0,
-        vec![
-            Target::static_at(4.5, -25.0, 100.0),
-            Target::static_at(5.5, 20.0, 100.0),
-            mover([1.5, 3.5, 0.0], [-0.4, 0.0, 0.0]),
-            mover([-1.8, 6.5, 0.0], [0.3, -0.1, 0.0]),
-        ],
-    );
+    let scene = two_static_two_movers();
     let frames: Vec<u64> = (0..6).chain(40..48).collect();
     let out = run_frames(
         &scene,
