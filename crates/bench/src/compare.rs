@@ -163,28 +163,24 @@ pub fn check_compatible(dir: &str, base: &RunMeta, cand: &RunMeta) -> Result<(),
             base.detector, cand.detector
         )));
     }
+    // A setting in words ("platform (…)"), by its first word; `absent` when not given.
+    let word = |p: &Option<String>, absent: &'static str| -> String {
+        p.as_deref()
+            .map_or(absent, |s| s.split(' ').next().unwrap_or(s))
+            .to_string()
+    };
     if base.prior != cand.prior {
-        let show = |p: &Option<String>| {
-            p.as_deref()
-                .map_or("none", |s| s.split(' ').next().unwrap_or(s))
-                .to_string()
-        };
         return Err(err(format!(
             "run with prior {}, this run with {}: the methods were told different things",
-            show(&base.prior),
-            show(&cand.prior)
+            word(&base.prior, "none"),
+            word(&cand.prior, "none")
         )));
     }
     if base.segmentation != cand.segmentation {
-        let show = |p: &Option<String>| {
-            p.as_deref()
-                .map_or("temporal", |s| s.split(' ').next().unwrap_or(s))
-                .to_string()
-        };
         return Err(err(format!(
             "run with {} segmentation, this run with {}",
-            show(&base.segmentation),
-            show(&cand.segmentation)
+            word(&base.segmentation, "temporal"),
+            word(&cand.segmentation, "temporal")
         )));
     }
     Ok(())

@@ -409,18 +409,24 @@ pub(crate) fn check_aliasing(speed_m_s: f64, v_max_m_s: f64) -> Result<(), NoEst
 mod tests {
     use super::*;
 
-    #[test]
-    fn an_exact_fit_is_refused_unless_allowed_and_then_charges_the_model_allowance() {
-        let pts: Vec<PointSigma> = [(-0.4f64, 0.22), (0.5, 0.21)]
+    /// Points in the azimuth plane, `(azimuth rad, radial velocity m/s)`, radial-velocity σ
+    /// `sigma_vr_m_s` and exact angles.
+    fn planar_points(points: &[(f64, f64)], sigma_vr_m_s: f64) -> Vec<PointSigma> {
+        points
             .iter()
             .map(|&(az, vr)| PointSigma {
                 direction: [az.sin(), az.cos(), 0.0],
                 radial_velocity_m_s: vr,
-                sigma_vr_m_s: 1e-5,
+                sigma_vr_m_s,
                 sigma_ux: 0.0,
                 sigma_uz: 0.0,
             })
-            .collect();
+            .collect()
+    }
+
+    #[test]
+    fn an_exact_fit_is_refused_unless_allowed_and_then_charges_the_model_allowance() {
+        let pts = planar_points(&[(-0.4, 0.22), (0.5, 0.21)], 1e-5);
         let opts = FitOptions::default();
         assert!(matches!(
             fit_velocity(&pts, VelocityModel::Planar, &opts),
@@ -473,16 +479,7 @@ mod tests {
         // A non-finite statistic is not added and does not poison the pool.
         assert_eq!(p.pooled_ratio(f64::NAN, 1.0), 1.0);
         // `widen` only ever multiplies the covariance up, from the fit's own scale.
-        let pts: Vec<PointSigma> = [(-0.3f64, 0.2), (0.1, 0.25), (0.4, 0.15), (0.7, 0.3)]
-            .iter()
-            .map(|&(az, vr)| PointSigma {
-                direction: [az.sin(), az.cos(), 0.0],
-                radial_velocity_m_s: vr,
-                sigma_vr_m_s: 1e-3,
-                sigma_ux: 0.0,
-                sigma_uz: 0.0,
-            })
-            .collect();
+        let pts = planar_points(&[(-0.3, 0.2), (0.1, 0.25), (0.4, 0.15), (0.7, 0.3)], 1e-3);
         let fit = fit_velocity(
             &pts,
             VelocityModel::Planar,

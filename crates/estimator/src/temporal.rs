@@ -152,10 +152,19 @@ pub(crate) struct TemporalSegmenter {
     pub params: TemporalParams,
     history: VecDeque<Record>,
     suspects: Vec<Suspect>,
-    /// The Doppler bin width of the last frame (m/s), for the prediction's gate.
-    velocity_bin_m_s: f64,
-    /// The segmentation parameters of the frame being segmented (pair separation: objects).
-    segment_params: SegmentParams,
+}
+
+/// What one frame's segmentation computes once and every step reads.
+struct Frame<'a> {
+    front: &'a FrontEndProduct,
+    t_s: f64,
+    params: &'a SegmentParams,
+    /// The radial-velocity model allowance σ_m (m/s).
+    sigma_m: f64,
+    /// Every point's bounds ([`point_bound`]).
+    bounds: Vec<crate::crb::PointSigma>,
+    /// Every point's horizontal position and tangential σ (m), as its [`Record`] keeps them.
+    now: Vec<([f64; 2], f64)>,
 }
 
 /// A candidate ego velocity and what it explains.
@@ -183,8 +192,12 @@ fn support(
     range_bin_m: f64,
     params: &SegmentParams,
 ) -> usize {
-    let ids = object_ids(points, inliers, range_bin_m, params);
-    let mut best = vec![0usize; inliers.len()];
+    support_of(&object_ids(points, inliers, range_bin_m, params), weights)
+}
+
+/// [`support`] given the inliers' objects `ids` ([`object_ids`]).
+fn support_of(ids: &[usize], weights: &[usize]) -> usize {
+    let mut best = vec![0usize; ids.len()];
     for (&r, &w) in ids.iter().zip(weights) {
         best[r] = best[r].max(w);
     }
@@ -237,8 +250,6 @@ impl TemporalSegmenter {
         prior: Option<MotionPrior>,
         params: &SegmentParams,
     ) -> Result<Segmentation, NoEstimate> {
-        self.velocity_bin_m_s = front.timing.velocity_bin_m_s;
-        self.segment_params = params.clone();
         // The window is the last `window_frames` frames, none older than `max_window_s` and
         // none later than this one (a gap in the capture, or frames given out of order,
         // start it afresh).
@@ -248,34 +259,42 @@ impl TemporalSegmenter {
         let suspect_s = self.params.suspect_s;
         self.suspects
             .retain(|s| t_s - s.t_s <= suspect_s && s.t_s <= t_s);
-        let out = self.segment_inner(front, t_s, prior, params);
-        let velocity = out.as_ref().ok().map(|s| s.velocity_xy_m_s);
-        if let Ok(seg) = &out {
-            for (i, l) in seg.labels.iter().enumerate() {
-                if *l == PointLabel::Dynamic {
-                    let p = &front.points[i];
-                    self.suspects.push(Suspect {
-                        t_s,
-                        position: horizontal(p.range_m, p.azimuth_rad, p.elevation_rad),
-                        radial_velocity_m_s: p.radial_velocity_m_s,
-                    });
-                }
-            }
-        }
-        let points = front
+        let bounds: Vec<_> = front.points.iter().map(|p| point_bound(front, p)).collect();
+        let now = front
             .points
             .iter()
-            .map(|p| {
-                let b = point_bound(front, p);
+            .zip(&bounds)
+            .map(|(p, b)| {
                 (
                     horizontal(p.range_m, p.azimuth_rad, p.elevation_rad),
                     self.tangential_sigma(p.range_m, p.azimuth_rad, b.sigma_ux),
                 )
             })
             .collect();
+        let frame = Frame {
+            front,
+            t_s,
+            params,
+            sigma_m: self.params.model_sigma_bins * front.timing.velocity_bin_m_s,
+            bounds,
+            now,
+        };
+        let out = self.segment_inner(&frame, prior);
+        let velocity = out.as_ref().ok().map(|s| s.velocity_xy_m_s);
+        if let Ok(seg) = &out {
+            for (i, l) in seg.labels.iter().enumerate() {
+                if *l == PointLabel::Dynamic {
+                    self.suspects.push(Suspect {
+                        t_s,
+                        position: frame.now[i].0,
+                        radial_velocity_m_s: front.points[i].radial_velocity_m_s,
+                    });
+                }
+            }
+        }
         self.history.push_back(Record {
             t_s,
-            points,
+            points: frame.now,
             velocity,
         });
         while self.history.len() > self.params.window_frames {
@@ -293,11 +312,10 @@ impl TemporalSegmenter {
 
     fn segment_inner(
         &self,
-        front: &FrontEndProduct,
-        t_s: f64,
+        frame: &Frame<'_>,
         prior: Option<MotionPrior>,
-        params: &SegmentParams,
     ) -> Result<Segmentation, NoEstimate> {
+        let (front, t_s, params, sigma_m) = (frame.front, frame.t_s, frame.params, frame.sigma_m);
         let points = &front.points;
         let timing = &front.timing;
         let tp = &self.params;
@@ -323,8 +341,6 @@ impl TemporalSegmenter {
                 [c * p.azimuth_rad.sin(), c * p.azimuth_rad.cos()]
             })
             .collect();
-        let bounds: Vec<_> = points.iter().map(|p| point_bound(front, p)).collect();
-        let sigma_m = tp.model_sigma_bins * timing.velocity_bin_m_s;
         // T1: hypotheses.
         let mut hyps: Vec<[f64; 2]> = Vec::new();
         match alpha {
@@ -364,14 +380,14 @@ impl TemporalSegmenter {
         if let Ok(s) = &single {
             hyps.push(s.velocity_xy_m_s);
         }
-        let prediction = self.prediction(t_s);
+        let prediction = self.prediction(t_s, sigma_m);
         if let Some((v, _)) = prediction {
             hyps.push(v);
         }
         // Suspects, once per frame: the reach uses the predicted ego speed (0 without one).
         let ego_speed = prediction.map_or(0.0, |(v, _)| v[0].hypot(v[1]));
         let suspect: Vec<bool> = (0..points.len())
-            .map(|i| self.is_suspect(front, i, ego_speed, t_s))
+            .map(|i| self.is_suspect(frame, i, ego_speed))
             .collect();
         let inliers_of = |v: [f64; 2]| -> Vec<usize> {
             let v3 = [v[0], v[1], 0.0];
@@ -379,7 +395,7 @@ impl TemporalSegmenter {
                 .copied()
                 .filter(|&i| {
                     let r = points[i].radial_velocity_m_s + u[i][0] * v[0] + u[i][1] * v[1];
-                    let s2 = bounds[i].effective_variance(v3);
+                    let s2 = frame.bounds[i].effective_variance(v3);
                     let s2 = if s2.is_finite() { s2 } else { 0.0 };
                     r.abs() <= tp.gate_sigmas * (s2 + sigma_m * sigma_m).sqrt()
                 })
@@ -436,13 +452,14 @@ impl TemporalSegmenter {
             if inliers.is_empty() {
                 continue;
             }
-            let confirmed = self.confirm_set(front, &inliers, v, t_s, sigma_m);
+            let ids = object_ids(points, &inliers, timing.range_bin_m, params);
+            let confirmed = self.confirm_set(frame, &inliers, &ids, v);
             let weights: Vec<usize> = inliers
                 .iter()
                 .zip(&confirmed)
                 .map(|(&i, &c)| usize::from(c) + usize::from(!suspect[i]))
                 .collect();
-            let mut score = support(points, &inliers, &weights, timing.range_bin_m, params);
+            let mut score = support_of(&ids, &weights);
             let prediction_distance = match prediction {
                 Some((p, gate)) => {
                     let d = (v[0] - p[0]).hypot(v[1] - p[1]);
@@ -509,7 +526,6 @@ impl TemporalSegmenter {
             .filter(|&(_, &c)| c || !mature)
             .map(|(&i, _)| i)
             .collect();
-        let all_confirmed = mature || best.confirmed.iter().all(|c| *c);
         let mut labels = vec![PointLabel::Excluded; points.len()];
         for &i in &cand {
             labels[i] = PointLabel::Dynamic;
@@ -531,7 +547,8 @@ impl TemporalSegmenter {
             timing.range_bin_m,
             params,
         );
-        let history_redundant = objects == unknowns && all_confirmed && mature;
+        // (At maturity every point of the static set is confirmed.)
+        let history_redundant = objects == unknowns && mature;
         if objects <= unknowns && !history_redundant {
             return Err(if objects < unknowns || n_cand > unknowns {
                 NoEstimate::AllDynamic {
@@ -577,10 +594,9 @@ impl TemporalSegmenter {
 
     /// The velocity predicted for `t_s` from the last accepted frame and its gate (m/s): the
     /// last velocity, `model_sigma·g + accel·Δt` wide.
-    fn prediction(&self, t_s: f64) -> Option<([f64; 2], f64)> {
+    fn prediction(&self, t_s: f64, sigma_m: f64) -> Option<([f64; 2], f64)> {
         let last = self.history.iter().rev().find(|r| r.velocity.is_some())?;
         let dt = (t_s - last.t_s).max(0.0);
-        let sigma_m = self.params.model_sigma_bins * self.velocity_bin_m_s;
         let gate = self.params.gate_sigmas * sigma_m + self.params.accel_m_s2 * dt;
         last.velocity.map(|v| (v, gate))
     }
@@ -588,12 +604,17 @@ impl TemporalSegmenter {
     /// Ego displacement (m, horizontal, radar frame) from kept frame `from` to `t_s`,
     /// trapezoidal over the frames' accepted velocities, `v` where a frame has none and for
     /// this frame (eq. T3).
-    fn displacement(&self, v: [f64; 2], t_s: f64, from: usize) -> Option<([f64; 2], f64)> {
+    fn displacement(
+        &self,
+        v: [f64; 2],
+        t_s: f64,
+        sigma_m: f64,
+        from: usize,
+    ) -> Option<([f64; 2], f64)> {
         let first = self.history.get(from)?;
         // A frame's velocity stands for this world only where the hypothesis could have
         // reached it under the acceleration bound; otherwise (a frame that chose another
         // group) the hypothesis stands in.
-        let sigma_m = self.params.model_sigma_bins * self.velocity_bin_m_s;
         let velocity_of = |r: &Record| match r.velocity {
             Some(w)
                 if (w[0] - v[0]).hypot(w[1] - v[1])
@@ -628,25 +649,22 @@ impl TemporalSegmenter {
     /// The common turn is zero, or the residual of one point that confirms more distinct
     /// objects (and at least [`TURN_FREE_POINTS`]); one or two points keep the zero-turn test,
     /// and a mover among static points cannot drag the turn with it.
+    /// `ids` are the points' objects ([`object_ids`]).
     fn confirm_set(
         &self,
-        front: &FrontEndProduct,
+        frame: &Frame<'_>,
         idx: &[usize],
+        ids: &[usize],
         v: [f64; 2],
-        t_s: f64,
-        sigma_m: f64,
     ) -> Vec<bool> {
         let n_rec = self.history.len();
         if n_rec == 0 {
             return vec![false; idx.len()];
         }
-        let oldest = self.matches(front, idx, v, t_s, sigma_m, 0);
+        let oldest = self.matches(frame, idx, ids, v, 0);
         let mut others = vec![0usize; idx.len()];
         for k in 1..n_rec {
-            for (o, m) in others
-                .iter_mut()
-                .zip(self.matches(front, idx, v, t_s, sigma_m, k))
-            {
+            for (o, m) in others.iter_mut().zip(self.matches(frame, idx, ids, v, k)) {
                 *o += usize::from(m);
             }
         }
@@ -662,34 +680,32 @@ impl TemporalSegmenter {
     /// ([`Self::confirm_set`]).
     fn matches(
         &self,
-        front: &FrontEndProduct,
+        frame: &Frame<'_>,
         idx: &[usize],
+        ids: &[usize],
         v: [f64; 2],
-        t_s: f64,
-        sigma_m: f64,
         k: usize,
     ) -> Vec<bool> {
-        let (Some(old), Some((d, span))) = (self.history.get(k), self.displacement(v, t_s, k))
-        else {
+        let (Some(old), Some((d, span))) = (
+            self.history.get(k),
+            self.displacement(v, frame.t_s, frame.sigma_m, k),
+        ) else {
             return vec![false; idx.len()];
         };
-        let s_d = sigma_m * span;
-        let range_bin_m = front.timing.range_bin_m;
+        let s_d = frame.sigma_m * span;
+        let range_bin_m = frame.front.timing.range_bin_m;
         let s_r = (2.0 * range_bin_m * range_bin_m / 12.0 + s_d * s_d).sqrt();
         let g = self.params.gate_sigmas;
         // (azimuth residual rad, predicted range m, tangential σ m) of each associated point.
         let assoc: Vec<Option<(f64, f64, f64)>> = idx
             .iter()
             .map(|&i| {
-                let p = &front.points[i];
-                let now = horizontal(p.range_m, p.azimuth_rad, p.elevation_rad);
+                let (now, s_now) = frame.now[i];
                 let pred = [now[0] + d[0], now[1] + d[1]];
                 let (r, th) = (pred[0].hypot(pred[1]), pred[0].atan2(pred[1]));
                 if !(r > 0.0) {
                     return None;
                 }
-                let s_now =
-                    self.tangential_sigma(p.range_m, p.azimuth_rad, point_bound(front, p).sigma_ux);
                 old.points
                     .iter()
                     .filter(|(q, _)| (q[0].hypot(q[1]) - r).abs() <= g * s_r)
@@ -706,12 +722,6 @@ impl TemporalSegmenter {
         // every static point; one point can always be "confirmed" by its own residual, and an
         // object's twin points share one residual, so only distinct objects count). Ties keep
         // the smaller turn.
-        let ids = object_ids(
-            &front.points,
-            idx,
-            front.timing.range_bin_m,
-            &self.segment_params,
-        );
         let confirmed_under = |turn: f64| -> Vec<bool> {
             assoc
                 .iter()
@@ -742,12 +752,11 @@ impl TemporalSegmenter {
     /// Whether point `i` lies within reach of a recent dynamic point (step 5): a mover at
     /// `mover_speed` relative to the ground, seen from a radar at `ego_speed_m_s`, for the
     /// time since.
-    fn is_suspect(&self, front: &FrontEndProduct, i: usize, ego_speed_m_s: f64, t_s: f64) -> bool {
-        let p = &front.points[i];
-        let now = horizontal(p.range_m, p.azimuth_rad, p.elevation_rad);
+    fn is_suspect(&self, frame: &Frame<'_>, i: usize, ego_speed_m_s: f64) -> bool {
+        let (p, now, t_s) = (&frame.front.points[i], frame.now[i].0, frame.t_s);
         let reach_speed = self.params.mover_speed_m_s + ego_speed_m_s;
-        let slack = 2.0 * front.timing.range_bin_m;
-        let gate = self.params.gate_sigmas * self.params.model_sigma_bins * self.velocity_bin_m_s;
+        let slack = 2.0 * frame.front.timing.range_bin_m;
+        let gate = self.params.gate_sigmas * frame.sigma_m;
         self.suspects.iter().any(|s| {
             let age = (t_s - s.t_s).max(0.0);
             (now[0] - s.position[0]).hypot(now[1] - s.position[1]) <= reach_speed * age + slack
