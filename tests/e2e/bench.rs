@@ -120,11 +120,18 @@ fn same_seed_same_bytes_at_one_and_two_threads() {
     assert!(n_methods >= 4, "{meta}");
     assert_eq!(r.len(), 3 * 2 * n_methods);
     // Every radar method estimates every frame; `imu` aligns over its first 0.5 s of radar
-    // fixes, so a 2-frame scene gives it none.
+    // fixes and `radar-inertial` starts once 0.2 s of IMU record is in, so a 2-frame scene
+    // gives them none, and they say why.
     assert!(
         r.iter()
-            .filter(|r| r["method"] != "imu")
+            .filter(|r| r["method"] != "imu" && r["method"] != "radar-inertial")
             .all(|r| r["status"] == "ok"),
+        "{r:?}"
+    );
+    assert!(
+        r.iter()
+            .filter(|r| r["method"] == "radar-inertial")
+            .all(|r| r["status"].starts_with("imu aligning")),
         "{r:?}"
     );
     // Another seed gives other noise, hence other estimates.

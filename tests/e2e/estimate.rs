@@ -2,6 +2,7 @@
 //! the DCA1000 writer) → CSV rows per frame and method, MAE against truth.csv, and bad input
 //! (one stderr line, exit 2).
 
+use egoradar_estimator::METHOD_NAMES;
 use egoradar_radar::{AdcFrame, ArrayGeometry, BinWriter, FrameShape, RadarConfig};
 use egoradar_signal::{PointTarget, PointTargets, SignalSettings, Synthesizer};
 use std::path::Path;
@@ -125,13 +126,19 @@ fn estimate_writes_rows_and_mae() {
             .unwrap_or_else(|| panic!("{stdout}"));
         assert!(line.contains("over 3/3 frames"), "{line}");
     }
-    // All methods to stdout: imu has no imu.csv and says so, with empty numeric fields.
+    // All methods to stdout: imu and radar-inertial have no imu.csv and say so, with empty
+    // numeric fields.
     let out = egoradar(&["estimate", tmp.path().to_str().unwrap()]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(text.lines().count(), 1 + 3 * 6);
-    let imu = text.lines().find(|l| l.contains(",imu,")).unwrap();
-    assert!(imu.contains(",imu,,,,,,,,no imu data"), "{imu}");
+    assert_eq!(text.lines().count(), 1 + 3 * METHOD_NAMES.len());
+    for m in ["imu", "radar-inertial"] {
+        let line = text
+            .lines()
+            .find(|l| l.contains(&format!(",{m},")))
+            .unwrap();
+        assert!(line.contains(&format!(",{m},,,,,,,,no imu data")), "{line}");
+    }
     // The paper's single-frame segmentation for radartrack: on this clean scene (three static
     // points, no mover) it finds the same static set, so the same speed in every frame.
     let paper = egoradar(&[

@@ -260,19 +260,19 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "1367277c393d9aedd680b4be7b523c81bdf3448cd6bae213c61fbb3b7185d28c",
+                "9a98b9648bf8b7142ea9f23acda5adbb9c85931cc84df78880367997851ba1e7",
             ),
             (
                 "results.json",
-                "6db382e8b1a737f8840dc9de42130c1a858cc54c4030db1f5edfb168d7ed0bad",
+                "9fcfec1b3acb57c3e55c1ed52432c522828beb11b6f1d8e3bc532687f68f9e8f",
             ),
             (
                 "report.md",
-                "bc738d50036c084d42de104b61c7b3b247984837ca75d07545db0017312b0175",
+                "91b599037c62d66dac90dcb1afdd6b20107f763de6d7e1b4419b936824363093",
             ),
             (
                 "run.json",
-                "4249ffa182e0e9399fd7563436d16e1cb0fa95b689cf0486ebb66512bf12a7dc",
+                "b191c7cd5e138fe0082e8342faddf08ec760d191ee7d89c028f94ca5f70b9b14",
             ),
         ],
     );

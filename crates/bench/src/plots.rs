@@ -65,6 +65,7 @@ pub(crate) fn method_colour(method: &str) -> RGBColor {
         "doppler-interp" => RGBColor(0, 158, 115),
         "kellner" => RGBColor(204, 121, 167),
         "imu" => RGBColor(86, 180, 233),
+        "radar-inertial" => RGBColor(0, 0, 0),
         other => EXTRA[(fnv(other) % EXTRA.len() as u64) as usize],
     }
 }
@@ -90,6 +91,8 @@ pub(crate) enum Marker {
     Cross,
     /// Hollow circle.
     Ring,
+    /// Hollow square.
+    Frame,
 }
 
 /// The marker of a method, the same in every figure (so overlapping series stay apart).
@@ -101,6 +104,7 @@ pub(crate) fn method_marker(method: &str) -> Marker {
         "doppler-interp" => Marker::Triangle,
         "kellner" => Marker::Cross,
         "imu" => Marker::Ring,
+        "radar-inertial" => Marker::Frame,
         other => [Marker::Circle, Marker::Square, Marker::Triangle][(fnv(other) % 3) as usize],
     }
 }
@@ -124,6 +128,10 @@ fn draw_marker<DB: DrawingBackend>(
         Marker::Square => area.draw(&Rectangle::new(
             [(x - r, y - r), (x + r, y + r)],
             c.filled(),
+        )),
+        Marker::Frame => area.draw(&Rectangle::new(
+            [(x - r, y - r), (x + r, y + r)],
+            c.stroke_width(2),
         )),
         Marker::Triangle => area.draw(&Polygon::new(
             vec![(x, y - r - 1), (x - r - 1, y + r), (x + r + 1, y + r)],

@@ -37,6 +37,16 @@ fn bench(c: &mut Criterion) {
             gyro_rad_s: [0.0; 3],
         })
         .collect();
+    // `radar-inertial` starts once its record spans 0.2 s: the same samples from t = −0.3 s,
+    // so that each call runs its start and one full update.
+    let imu_ri: Vec<ImuSample> = (0..400)
+        .map(|i| ImuSample {
+            t_s: i as f64 * 1e-3 - 0.3,
+            accel_m_s2: [0.0, 0.0, 9.81],
+            gyro_rad_s: [0.0; 3],
+        })
+        .collect();
+    let imu_for = |m: &str| -> &[ImuSample] { if m == "radar-inertial" { &imu_ri } else { &imu } };
     let mut fe = FrontEnd::new(&cfg, FrontEndConfig::default()).unwrap();
     let mut prod = fe.empty_product();
     c.bench_function("front_end", |b| {
@@ -47,22 +57,22 @@ fn bench(c: &mut Criterion) {
         let mut est = make_estimator(m, 1).unwrap();
         c.bench_function(&format!("end_to_end/{m}"), |b| {
             b.iter(|| {
-                if m == "imu" {
+                if m == "imu" || m == "radar-inertial" {
                     est = make_estimator(m, 1).unwrap();
                 }
-                let input = FrameInput::new(black_box(&frame), &cfg).with_imu(&imu);
+                let input = FrameInput::new(black_box(&frame), &cfg).with_imu(imu_for(m));
                 black_box(est.estimate(&input).ok())
             })
         });
         let mut est = make_estimator(m, 1).unwrap();
         c.bench_function(&format!("shared_front_end/{m}"), |b| {
             b.iter(|| {
-                if m == "imu" {
+                if m == "imu" || m == "radar-inertial" {
                     est = make_estimator(m, 1).unwrap();
                 }
                 let input = FrameInput::new(black_box(&frame), &cfg)
                     .with_front_end(&prod)
-                    .with_imu(&imu);
+                    .with_imu(imu_for(m));
                 black_box(est.estimate(&input).ok())
             })
         });

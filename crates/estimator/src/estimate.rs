@@ -162,7 +162,12 @@ impl Velocity {
     pub fn vector_m_s(&self) -> [f64; 3] {
         [self.x_m_s, self.y_m_s, self.z_m_s.unwrap_or(0.0)]
     }
-    /// `var(|v|) ≈ gᵀΣg`, `g = v/|v|` (first-order propagation), as a standard deviation (m/s).
+    /// `var(|v|) ≈ gᵀΣg + ½·tr(HΣHΣ)`, `g = v/|v|`, `H = (I − ggᵀ)/|v|` (the gradient and
+    /// Hessian of |v|: second-order propagation of a Gaussian, whose extra term is the variance
+    /// of the quadratic part), as a standard deviation (m/s). The second term matters only
+    /// where Σ is large across v: a component estimated near 0 but uncertain by decimetres per
+    /// second (an IMU filter's v_z before it is known) adds to the speed's error what the
+    /// gradient, 0 along it, does not see.
     pub fn sigma_speed_m_s(&self) -> f64 {
         let v = self.vector_m_s();
         let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -172,13 +177,30 @@ impl Velocity {
             return tr.max(0.0).sqrt();
         }
         let g = [v[0] / s, v[1] / s, v[2] / s];
+        let c = &self.covariance_m2_s2;
         let mut var = 0.0;
         for (i, gi) in g.iter().enumerate() {
             for (j, gj) in g.iter().enumerate() {
-                var += gi * self.covariance_m2_s2[i][j] * gj;
+                var += gi * c[i][j] * gj;
             }
         }
-        var.max(0.0).sqrt()
+        // HΣ, then ½·tr((HΣ)²).
+        let mut hs = [[0.0; 3]; 3];
+        for (i, row) in hs.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = (0..3)
+                    .map(|k| (f64::from(u8::from(i == k)) - g[i] * g[k]) * c[k][j])
+                    .sum::<f64>()
+                    / s;
+            }
+        }
+        let mut tr2 = 0.0;
+        for (i, row) in hs.iter().enumerate() {
+            for (j, x) in row.iter().enumerate() {
+                tr2 += x * hs[j][i];
+            }
+        }
+        (var + 0.5 * tr2).max(0.0).sqrt()
     }
 }
 
@@ -379,4 +401,42 @@ pub trait SpeedEstimator: Send {
     fn name(&self) -> &'static str;
     /// Estimate the ego speed of one frame.
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate>;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vel(v: [f64; 3], diag: [f64; 3]) -> Velocity {
+        Velocity {
+            x_m_s: v[0],
+            y_m_s: v[1],
+            z_m_s: Some(v[2]),
+            covariance_m2_s2: [
+                [diag[0], 0.0, 0.0],
+                [0.0, diag[1], 0.0],
+                [0.0, 0.0, diag[2]],
+            ],
+        }
+    }
+
+    #[test]
+    fn the_speed_sigma_holds_the_variance_across_the_velocity() {
+        // Along v only: the gradient term alone, σ.
+        let a = vel([0.5, 0.0, 0.0], [1e-6, 0.0, 0.0]);
+        assert!((a.sigma_speed_m_s() - 1e-3).abs() < 1e-12);
+        // Across v only, σ_z = 0.43 m/s at |v| = 0.48 m/s: the gradient sees nothing, the
+        // quadratic part's standard deviation is σ²/(√2·|v|) = 0.272 m/s.
+        let b = vel([0.48, 0.0, 0.0], [0.0, 0.0, 0.43 * 0.43]);
+        let want = 0.43 * 0.43 / (2f64.sqrt() * 0.48);
+        assert!(
+            (b.sigma_speed_m_s() - want).abs() < 1e-12,
+            "{}",
+            b.sigma_speed_m_s()
+        );
+        // Well determined: the second-order term is (σ²/|v|)² against σ², negligible.
+        let c = vel([0.0, 0.2, 0.0], [1e-8, 1e-8, 1e-8]);
+        let s = c.sigma_speed_m_s();
+        assert!((s - 1e-4).abs() < 1e-4 * 1e-6, "{s}");
+    }
 }

@@ -38,6 +38,7 @@ pub use frontend::{
     Point, Refined, RowChannel, Timing, Window,
 };
 pub use methods::imu::{ImuInit, ImuIntegration};
+pub use methods::radar_inertial::{RadarInertial, RadarInertialParams};
 pub use pipeline::{FrameOutcome, FramePipeline, MethodOutcome};
 pub use registry::{
     METHOD_NAMES, MethodListError, MethodSettings, RENAMED_METHODS, UnknownMethod, make_estimator,

@@ -11,6 +11,7 @@ pub const METHOD_NAMES: &[&str] = &[
     "kellner",
     "imu",
     "doppler-lsq",
+    "radar-inertial",
 ];
 
 /// Names that were methods once, with the name each goes by now (an old script gets told, not
@@ -80,6 +81,9 @@ pub fn make_estimator(name: &str, seed: u64) -> Result<Box<dyn SpeedEstimator>, 
         "imu" => Ok(Box::new(crate::methods::imu::ImuIntegration::radar_aided(
             seed,
         ))),
+        "radar-inertial" => Ok(Box::new(
+            crate::methods::radar_inertial::RadarInertial::new(seed),
+        )),
         "doppler-argmax" => Ok(Box::new(DopplerBaseline::new(DopplerKind::Argmax))),
         "doppler-interp" => Ok(Box::new(DopplerBaseline::new(DopplerKind::Quinn2))),
         _ => Err(UnknownMethod {

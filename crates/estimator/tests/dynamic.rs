@@ -108,7 +108,8 @@ fn degenerate_scenes_give_reasons() {
             assert!(!e.to_string().is_empty());
         }
     }
-    // A single static point, heading unknown: no method but imu (no data) can resolve it.
+    // A single static point, heading unknown: no method can resolve it, and the IMU methods
+    // have no data.
     let one = Scene::moving(0.5, 0.0, vec![Target::static_at(3.0, 10.0, 100.0)]);
     for (m, r) in all_methods(&cfg, &one, None) {
         match r {
@@ -116,7 +117,9 @@ fn degenerate_scenes_give_reasons() {
             Err(NoEstimate::Underdetermined {
                 points, unknowns, ..
             }) => assert!(points <= unknowns, "{m}"),
-            Err(NoEstimate::NoImuData { .. }) => assert_eq!(m, "imu"),
+            Err(NoEstimate::NoImuData { .. }) => {
+                assert!(m == "imu" || m == "radar-inertial", "{m}")
+            }
             other => panic!("{m}: {other:?}"),
         }
     }

@@ -48,7 +48,7 @@ pub(crate) const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
 /// so the fixes of frames 0 and 5 of a 0.1 s frame period span 0.49999999999999994 s, not
 /// 0.5 s; without it a 0.5 s window waited one frame more than it says. 1 ns is far below any
 /// IMU sample interval, so it never admits a window short by a sample.
-const ALIGN_SLACK_S: f64 = 1e-9;
+pub(crate) const ALIGN_SLACK_S: f64 = 1e-9;
 
 /// How the integration learns its initial velocity and tilt.
 pub enum ImuInit {
