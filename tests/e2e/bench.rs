@@ -120,12 +120,19 @@ fn same_seed_same_bytes_at_one_and_two_threads() {
     assert!(n_methods >= 4, "{meta}");
     assert_eq!(r.len(), 3 * 2 * n_methods);
     // Every radar method estimates every frame; `imu` aligns over its first 0.5 s of radar
-    // fixes and `radar-inertial` starts once 0.2 s of IMU record is in, so a 2-frame scene
-    // gives them none, and they say why.
+    // fixes, `radar-inertial` starts once 0.2 s of IMU record is in and `phase-track` once
+    // its tracks span three frames, so a 2-frame scene gives them none, and they say why.
+    let late = ["imu", "radar-inertial", "phase-track"];
     assert!(
         r.iter()
-            .filter(|r| r["method"] != "imu" && r["method"] != "radar-inertial")
+            .filter(|r| !late.contains(&r["method"].as_str()))
             .all(|r| r["status"] == "ok"),
+        "{r:?}"
+    );
+    assert!(
+        r.iter()
+            .filter(|r| r["method"] == "phase-track")
+            .all(|r| r["status"].starts_with("phase lock")),
         "{r:?}"
     );
     assert!(

@@ -260,19 +260,19 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "9a98b9648bf8b7142ea9f23acda5adbb9c85931cc84df78880367997851ba1e7",
+                "2aa78d413ac43398400db502e970ae42a248c984ab58432c722eaa9d590b3b29",
             ),
             (
                 "results.json",
-                "9fcfec1b3acb57c3e55c1ed52432c522828beb11b6f1d8e3bc532687f68f9e8f",
+                "cc5ea190db34171472feedd19034ebf339915c54703d8428bef9138e6a98ca2b",
             ),
             (
                 "report.md",
-                "91b599037c62d66dac90dcb1afdd6b20107f763de6d7e1b4419b936824363093",
+                "4ff58ea0451c14306d1a236f950ff1d6c62a832d27314d12d8e9705757d9987a",
             ),
             (
                 "run.json",
-                "b191c7cd5e138fe0082e8342faddf08ec760d191ee7d89c028f94ca5f70b9b14",
+                "207321403ce424b0e04bf3177fdf3eb34d0ca350dad21aa478fd9260d964d46c",
             ),
         ],
     );

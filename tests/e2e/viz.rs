@@ -330,19 +330,24 @@ fn estimate_rerun_records_every_method_truth_and_errors() {
     let est = std::fs::read_to_string(&csv).unwrap();
     for m in methods {
         let speeds = csv_column(&est, "speed_m_s", Some(("method", m)));
-        if *m == "imu" {
-            // `imu` aligns over its first 0.5 s of radar fixes: none in a 3-frame capture.
-            assert!(speeds.is_empty(), "{m}: {speeds:?}");
-            continue;
-        }
-        assert_eq!(speeds.len(), 3, "{m}: the CSV has an estimate every frame");
+        // The methods with a history start late in a 3-frame capture: `imu` aligns over its
+        // first 0.5 s of radar fixes (none), `radar-inertial` once 0.2 s of IMU record is in
+        // and `phase-track` once its tracks span three frames (frame 2 on); every other
+        // method estimates every frame.
+        let want = match *m {
+            "imu" => 0,
+            "radar-inertial" | "phase-track" => 1,
+            _ => 3,
+        };
+        assert_eq!(speeds.len(), want, "{m}: {speeds:?}");
         let rec = by_frame(&v, &format!("series/speed/{m}"), "Scalars:scalars");
         let err = by_frame(&v, &format!("series/error/{m}"), "Scalars:scalars");
-        assert_eq!((rec.len(), err.len()), (3, 3), "{m}");
-        for i in 0..3 {
-            let (s, t) = (speeds[i].1, truth[i].1);
-            assert!((scalar(rec[i].1) - s).abs() < 1e-6, "{m} frame {i}");
-            assert!((scalar(err[i].1) - (s - t)).abs() < 1e-6, "{m} frame {i}");
+        assert_eq!((rec.len(), err.len()), (want, want), "{m}");
+        for (i, &(f, s)) in speeds.iter().enumerate() {
+            let t = truth.iter().find(|(tf, _)| *tf == f).unwrap().1;
+            assert_eq!((rec[i].0, err[i].0), (f, f), "{m}");
+            assert!((scalar(rec[i].1) - s).abs() < 1e-6, "{m} frame {f}");
+            assert!((scalar(err[i].1) - (s - t)).abs() < 1e-6, "{m} frame {f}");
         }
     }
     let points = by_frame(&v, "radar/points", "Points3D:positions");

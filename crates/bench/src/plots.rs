@@ -66,6 +66,7 @@ pub(crate) fn method_colour(method: &str) -> RGBColor {
         "kellner" => RGBColor(204, 121, 167),
         "imu" => RGBColor(86, 180, 233),
         "radar-inertial" => RGBColor(0, 0, 0),
+        "phase-track" => RGBColor(160, 30, 30),
         other => EXTRA[(fnv(other) % EXTRA.len() as u64) as usize],
     }
 }
@@ -93,6 +94,8 @@ pub(crate) enum Marker {
     Ring,
     /// Hollow square.
     Frame,
+    /// Upright cross.
+    Plus,
 }
 
 /// The marker of a method, the same in every figure (so overlapping series stay apart).
@@ -105,6 +108,7 @@ pub(crate) fn method_marker(method: &str) -> Marker {
         "kellner" => Marker::Cross,
         "imu" => Marker::Ring,
         "radar-inertial" => Marker::Frame,
+        "phase-track" => Marker::Plus,
         other => [Marker::Circle, Marker::Square, Marker::Triangle][(fnv(other) % 3) as usize],
     }
 }
@@ -146,6 +150,16 @@ fn draw_marker<DB: DrawingBackend>(
             ],
             c.filled(),
         )),
+        Marker::Plus => {
+            area.draw(&PathElement::new(
+                vec![(x - r, y), (x + r, y)],
+                c.stroke_width(2),
+            ))?;
+            area.draw(&PathElement::new(
+                vec![(x, y - r), (x, y + r)],
+                c.stroke_width(2),
+            ))
+        }
         Marker::Cross => {
             area.draw(&PathElement::new(
                 vec![(x - r, y - r), (x + r, y + r)],

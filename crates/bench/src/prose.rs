@@ -112,6 +112,13 @@ pub(crate) fn methods_section(methods: &[String]) -> String {
                       start is 0 ± 0.1 m), and a frame without a fix is the prediction. It starts once 0.2 s of IMU record and a fix are \
                       in (status `imu aligning` before)"
             }
+            "phase-track" => {
+                "each static point's carrier phase tracked from frame to frame (bridged across the gap between frames by the \
+                      predicted phase, only where its σ is below π/8), so its line-of-sight displacement is known to micrometres; \
+                      the estimate is the mean velocity over the last 2 s (not the frame mean: on a vibrating platform it differs \
+                      from it by the vibration), from each track's displacement over that window; a track whose phase jumps or \
+                      cannot be bridged loses lock (status `phase lock`) and a new one starts"
+            }
             _ => "an external estimator (run on the truthless capture)",
         };
         out.push_str(&format!("- `{m}`: {what}.\n"));

@@ -138,6 +138,28 @@ pub struct Diagnostics {
     /// χ² of the fit's residuals per degree of freedom against the points' stated σ, when the
     /// method fits a velocity (the factor its covariance was scaled up by when > 1).
     pub chi2_per_dof: Option<f64>,
+    /// Every locked phase track and its line-of-sight displacement (`phase-track`).
+    pub los_tracks: Vec<LosTrack>,
+}
+
+/// One static scatterer's phase track (`phase-track`): radar odometry along its line of sight.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LosTrack {
+    /// Track id, new at every lock.
+    pub id: u64,
+    /// Range (m) and azimuth (rad) on this frame.
+    pub range_m: f64,
+    /// Azimuth (rad).
+    pub azimuth_rad: f64,
+    /// Frame-centre time it locked at (s, capture clock).
+    pub since_s: f64,
+    /// Frame-centre time of this frame (s, capture clock): the displacement is over
+    /// `[since_s, at_s]`.
+    pub at_s: f64,
+    /// Frames in its window (≥ 1).
+    pub frames: usize,
+    /// Radial displacement since it locked, `λ_eff·ΔΦ/(4π)` (m; positive = receding).
+    pub displacement_m: f64,
 }
 
 /// The velocity of the radar in the radar frame (x right, y boresight, z up), with its
@@ -354,6 +376,19 @@ pub enum NoEstimate {
     /// No usable range bin survived the selection (RadarTrack).
     #[error("no usable range bins near the static points")]
     NoUsableBins,
+    /// `phase-track` has too few static points locked over enough frames.
+    #[error(
+        "phase lock: {locked} static points tracked over 3 frames or more, {needed} needed ({lost} lost lock on this frame)"
+    )]
+    PhaseNotLocked {
+        /// Tracks with a radial velocity.
+        locked: usize,
+        /// Tracks the fit needs.
+        needed: usize,
+        /// Tracks that lost lock on this frame (not found, a gap too long to bridge, a phase
+        /// jump).
+        lost: usize,
+    },
     /// The `imu` method got no IMU sample up to the frame.
     #[error("no imu data up to t = {t_s:.6} s")]
     NoImuData {

@@ -28,8 +28,8 @@ pub use crb::{
     speed_crb_m_s,
 };
 pub use estimate::{
-    BinPhase, Diagnostics, Estimate, FrameInput, Histogram, MotionPrior, NoEstimate, PointLabel,
-    SpeedEstimator, Velocity, frame_mid_time_s,
+    BinPhase, Diagnostics, Estimate, FrameInput, Histogram, LosTrack, MotionPrior, NoEstimate,
+    PointLabel, SpeedEstimator, Velocity, frame_mid_time_s,
 };
 pub use fit::{FitOptions, VelocityFit, fit_velocity};
 pub use freq::TimedSample;

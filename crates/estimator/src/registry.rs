@@ -12,6 +12,7 @@ pub const METHOD_NAMES: &[&str] = &[
     "imu",
     "doppler-lsq",
     "radar-inertial",
+    "phase-track",
 ];
 
 /// Names that were methods once, with the name each goes by now (an old script gets told, not
@@ -81,6 +82,7 @@ pub fn make_estimator(name: &str, seed: u64) -> Result<Box<dyn SpeedEstimator>, 
         "imu" => Ok(Box::new(crate::methods::imu::ImuIntegration::radar_aided(
             seed,
         ))),
+        "phase-track" => Ok(Box::new(crate::methods::phase_track::PhaseTrack::default())),
         "radar-inertial" => Ok(Box::new(
             crate::methods::radar_inertial::RadarInertial::new(seed),
         )),

@@ -292,11 +292,16 @@ impl TemporalSegmenter {
                 }
             }
         }
-        self.history.push_back(Record {
-            t_s,
-            points: frame.now,
-            velocity,
-        });
+        // A frame without a detection (a zero-filled frame of lost packets, the radar
+        // blinded) says nothing of where the static points are: kept, it would leave the next
+        // frames nothing to confirm against until it left the window.
+        if !frame.now.is_empty() {
+            self.history.push_back(Record {
+                t_s,
+                points: frame.now,
+                velocity,
+            });
+        }
         while self.history.len() > self.params.window_frames {
             self.history.pop_front();
         }

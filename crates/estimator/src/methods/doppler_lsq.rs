@@ -110,6 +110,17 @@ pub(crate) struct PointMeasurement {
     pub sigma_ux: f64,
     /// σ of the direction cosine u_z (floored).
     pub sigma_uz: f64,
+    /// The slow-time frequency at the frame's centre, `f + b·t̄`'s `f` (Hz).
+    pub freq_hz: f64,
+    /// Phase of the point at the frame's centre (t = 0 of `Timing::centred_time_s`), beamformed
+    /// toward its angle and referred to the centre of the ADC window: `arg y + π·k` with
+    /// `y = Σ_v z_v·conj(a_v(u))` and k the range bin. For the periodic Hann range window,
+    /// symmetric about sample N/2, a tone at bin k + δ has `arg X[k] = φ(N/2) − π(k + δ) + πδ`,
+    /// so `arg X[k] + πk` is the tone's phase at the window's centre whatever δ, and stays
+    /// continuous when the point moves to the next bin: `4π·R/λ_eff` up to a constant (rad).
+    pub centre_phase_rad: f64,
+    /// |y| / Σ_v |z_v|: 1 for one clean scatterer, less where others share the bin.
+    pub phase_coherence: f64,
 }
 
 impl PointMeasurement {
@@ -174,6 +185,11 @@ pub(crate) fn measure_point(
         ang = Some(a);
     }
     let (fr, a) = (fit?, ang?);
+    let (mut y, mut mag) = (Complex64::default(), 0.0);
+    for ch in &p.layout.all {
+        y += z[ch.v] * p.layout.steering(ch, a.u_x, a.u_z).conj();
+        mag += z[ch.v].norm();
+    }
     let wsum: f64 = samples.iter().map(|s| s.y.norm()).sum();
     if !(wsum > 0.0) {
         return None;
@@ -189,6 +205,9 @@ pub(crate) fn measure_point(
         sigma_vr_m_s: b.sigma_vr_m_s.max(1e-7),
         sigma_ux: b.sigma_ux.hypot(angle_floor_rad),
         sigma_uz: b.sigma_uz.hypot(angle_floor_rad),
+        freq_hz: fr.freq_hz,
+        centre_phase_rad: y.arg() + PI * pt.range_bin as f64,
+        phase_coherence: if mag > 0.0 { y.norm() / mag } else { 0.0 },
     })
 }
 

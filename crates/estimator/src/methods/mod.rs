@@ -4,6 +4,7 @@ pub(crate) mod doppler;
 pub(crate) mod doppler_lsq;
 pub(crate) mod imu;
 pub(crate) mod kellner;
+pub(crate) mod phase_track;
 pub(crate) mod radar_inertial;
 pub(crate) mod radartrack;
 

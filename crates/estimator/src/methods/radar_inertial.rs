@@ -53,11 +53,13 @@
 //! filter refused good fixes as outliers and restarted.
 //!
 //! **Robustness.** A fix whose normalised innovation exceeds the χ² quantile at 1 − 10⁻⁴
-//! (dof = rows) is not used; after three in a row the filter takes itself for diverged and
-//! restarts from the current fix. A frame without a fix (the radar method gave none, the frame
-//! was zero-filled or dropped) is the prediction, with its grown covariance. Before the start
-//! there is no estimate (`imu aligning`). A new capture (time going back, another first IMU
-//! sample) starts afresh.
+//! (dof = rows) is not used; at the third in a row the prediction, not the fixes, is taken
+//! to have drifted: the velocity's covariance is widened by the innovation and the fix is
+//! used (gravity, bias and height keep what they know). Only an update that cannot be made
+//! at all restarts the filter from the current fix. A frame without a fix (the radar method
+//! gave none, the frame was zero-filled or dropped) is the prediction, with its grown
+//! covariance. Before the start there is no estimate (`imu aligning`). A new capture (time
+//! going back, another first IMU sample) starts afresh.
 //!
 //! **Output**: the frame-mean velocity `Φ̄_v x + ū_v` (plus `ω̄ × r` for a lever arm r) with
 //! covariance `Φ̄_v P Φ̄_vᵀ` plus the frame's own process noise, v_z always estimated.
@@ -124,7 +126,7 @@ pub struct RadarInertialParams {
     /// it, gyro-rotated into the last reading's axes. Chosen: 0.2 s of a rotor-vibrating
     /// UAV's accelerometer (σ ≈ 20 m/s² per sample) leaves ≈ 2° of tilt, 0.04 s ≈ 14°.
     pub align_s: f64,
-    /// Fixes refused in a row after which the filter restarts.
+    /// Fixes refused in a row at which the velocity's covariance is widened and the fix taken.
     pub max_refusals: usize,
     /// Position of the radar's reference point relative to the IMU, body frame (m): the
     /// lever arm `ω × r` between the two velocities. Zero where they are co-located (the
@@ -587,7 +589,18 @@ impl RadarInertial {
             } else {
                 self.refusals += 1;
                 if self.refusals >= p.max_refusals {
-                    return Ok(Outcome::Diverged);
+                    // Fixes that keep disagreeing with the prediction: the prediction drifted
+                    // (an IMU error the model does not hold), not every fix. Widen the
+                    // velocity's covariance by the innovation and take the fix; gravity,
+                    // bias and height keep what they know.
+                    for i in 0..rows {
+                        state.p[(i, i)] += meas.resid[i] * meas.resid[i];
+                    }
+                    if update(&mut state.x, &mut state.p, &meas, false, consider).is_err() {
+                        return Ok(Outcome::Diverged);
+                    }
+                    self.refusals = 0;
+                    used = Some((n_static, rows == 3));
                 }
             }
         }
