@@ -186,10 +186,13 @@ impl Velocity {
     }
     /// `var(|v|) ≈ gᵀΣg + ½·tr(HΣHΣ)`, `g = v/|v|`, `H = (I − ggᵀ)/|v|` (the gradient and
     /// Hessian of |v|: second-order propagation of a Gaussian, whose extra term is the variance
-    /// of the quadratic part), as a standard deviation (m/s). The second term matters only
-    /// where Σ is large across v: a component estimated near 0 but uncertain by decimetres per
-    /// second (an IMU filter's v_z before it is known) adds to the speed's error what the
-    /// gradient, 0 along it, does not see.
+    /// of the quadratic part), as a standard deviation (m/s), at most `√λ_max(Σ)`. The second
+    /// term matters only where Σ is large across v: a component estimated near 0 but uncertain
+    /// by decimetres per second (an IMU filter's v_z before it is known) adds to the speed's
+    /// error what the gradient, 0 along it, does not see. Where σ is comparable with |v| the
+    /// expansion overstates (|v| = 0.48 m/s, σ_z = 0.43 m/s: 0.27 against a Monte-Carlo
+    /// 0.17 m/s) and grows as σ⁴/|v|² toward v = 0, so it is capped by the Gaussian Poincaré
+    /// inequality: |v| is 1-Lipschitz, so `var(|v|) ≤ E|∇|v||²_Σ ≤ λ_max(Σ)`.
     pub fn sigma_speed_m_s(&self) -> f64 {
         let v = self.vector_m_s();
         let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -222,7 +225,13 @@ impl Velocity {
                 tr2 += x * hs[j][i];
             }
         }
-        (var + 0.5 * tr2).max(0.0).sqrt()
+        let cap = nalgebra::Matrix3::from_fn(|i, j| c[i][j])
+            .symmetric_eigenvalues()
+            .max()
+            .max(0.0)
+            .sqrt();
+        let s2 = (var + 0.5 * tr2).max(0.0).sqrt();
+        if s2.is_finite() && s2 <= cap { s2 } else { cap }
     }
 }
 
@@ -468,6 +477,13 @@ mod tests {
             (b.sigma_speed_m_s() - want).abs() < 1e-12,
             "{}",
             b.sigma_speed_m_s()
+        );
+        // σ far above |v|: capped at √λ_max(Σ) (the expansion would give ≈ 0.1 m/s).
+        let d = vel([1e-3, 0.0, 0.0], [1e-4, 1e-4, 1e-4]);
+        assert!(
+            (d.sigma_speed_m_s() - 1e-2).abs() < 1e-12,
+            "{}",
+            d.sigma_speed_m_s()
         );
         // Well determined: the second-order term is (σ²/|v|)² against σ², negligible.
         let c = vel([0.0, 0.2, 0.0], [1e-8, 1e-8, 1e-8]);

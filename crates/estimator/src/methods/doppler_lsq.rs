@@ -119,8 +119,6 @@ pub(crate) struct PointMeasurement {
     /// so `arg X[k] + πk` is the tone's phase at the window's centre whatever δ, and stays
     /// continuous when the point moves to the next bin: `4π·R/λ_eff` up to a constant (rad).
     pub centre_phase_rad: f64,
-    /// |y| / Σ_v |z_v|: 1 for one clean scatterer, less where others share the bin.
-    pub phase_coherence: f64,
 }
 
 impl PointMeasurement {
@@ -185,10 +183,9 @@ pub(crate) fn measure_point(
         ang = Some(a);
     }
     let (fr, a) = (fit?, ang?);
-    let (mut y, mut mag) = (Complex64::default(), 0.0);
+    let mut y = Complex64::default();
     for ch in &p.layout.all {
         y += z[ch.v] * p.layout.steering(ch, a.u_x, a.u_z).conj();
-        mag += z[ch.v].norm();
     }
     let wsum: f64 = samples.iter().map(|s| s.y.norm()).sum();
     if !(wsum > 0.0) {
@@ -207,7 +204,6 @@ pub(crate) fn measure_point(
         sigma_uz: b.sigma_uz.hypot(angle_floor_rad),
         freq_hz: fr.freq_hz,
         centre_phase_rad: y.arg() + PI * pt.range_bin as f64,
-        phase_coherence: if mag > 0.0 { y.norm() / mag } else { 0.0 },
     })
 }
 

@@ -24,7 +24,9 @@
 //!    mover crossing the bin, a new scatterer taking it — and the track loses lock too. A
 //!    track whose point is not found (occlusion, no detection, no longer static) loses lock.
 //!    A point without a track starts one: the method **recovers** as soon as it has tracks of
-//!    three frames again.
+//!    three frames again. A frame the segmentation refuses (no detection, a zero-filled
+//!    frame) leaves the tracks as they are: the next frame bridges the longer gap, or they
+//!    lose lock there.
 //! 4. **Velocity**: per track, the displacement between the first and last samples of the
 //!    last `window_s` (2 s; at least the previous sample after a bridged gap) over their time
 //!    apart, at the track's mean direction over the window ([`window_velocity`]); then the
@@ -58,9 +60,9 @@ pub(crate) struct PhaseTrackParams {
     /// Largest σ of the bridged phase (rad).
     pub max_bridge_sigma_rad: f64,
     /// Jerk the bridge allows for (m/s³): the trapezoid `Δt·(v₀ + v₁)/2` misses
-    /// `Δt³·v''/12` of displacement. Chosen: 1 m/s³ — a UGV's vibration (±1.2 mm/s at 2.5 Hz
-    /// is 0.3 m/s³) bridges 0.1 s with 0.27 rad to spare of π/8; a hand-held swing
-    /// (≈ 14 m/s³) does not, and then the phase truly cannot be bridged.
+    /// `Δt³·v''/12` of displacement. Chosen: 1 m/s³ — it charges 0.27 rad to a 0.1 s bridge,
+    /// inside π/8 (0.39 rad), and covers a UGV's vibration (±1.2 mm/s at 2.5 Hz is 0.3 m/s³);
+    /// a hand-held swing (≈ 14 m/s³) exceeds it, and there slips can pass the gate.
     pub jerk_m_s3: f64,
     /// Phase-jump gate, in σ of the residual.
     pub jump_gate_sigma: f64,

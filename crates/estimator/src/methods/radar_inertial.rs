@@ -27,8 +27,9 @@
 //! are the MPU-6000/6050 figures (InvenSense product specification rev 3.4: 400 µg/√Hz,
 //! 0.005 °/s/√Hz) and the bias instabilities of the simulated IMU (0.1 mg, 20 °/h, τ = 100 s).
 //!
-//! **Start.** Once the IMU record spans `align_s` (0.2 s) and a radar fix comes: γ is the mean
-//! specific force over the record, gyro-rotated into the last reading's axes, scaled to g;
+//! **Start.** Once the IMU record spans `align_s` (0.2 s) and a radar fix comes: γ is −f̄,
+//! the mean specific force over the record gyro-rotated into the last reading's axes,
+//! negated and scaled to g;
 //! v is set by that fix (v_z, which a planar fix does not see, starts at 0 ± 0.5 m/s); h = 0.
 //!
 //! **Measurement.** A radar method's velocity is the mean over the frame's active chirps
@@ -226,7 +227,7 @@ pub struct RadarInertial {
     /// λ, the scale of the velocity process noise found by covariance matching.
     q_scale: f64,
     /// NIS/dof of the fixes since λ last changed.
-    nis_window: Vec<f64>,
+    nis_window: Vec<(f64, usize)>,
 }
 
 impl std::fmt::Debug for RadarInertial {
@@ -329,17 +330,18 @@ impl RadarInertial {
     /// "Adaptive Kalman filtering for INS/GPS", J. Geodesy 73, 1999): over windows of
     /// `NIS_WINDOW` fixes (taken or refused), a mean NIS/dof outside the central 98 % of its
     /// χ² law under the model scales λ by that mean (λ ≥ 1: never below the datasheet), and
-    /// the window starts again under the new λ.
+    /// the window starts again under the new λ. The window's NIS sum is χ² with the sum of
+    /// its fixes' rows as dof (planar and 3-D fixes mix).
     fn match_covariance(&mut self, nis: f64, dof: usize) {
         if !nis.is_finite() {
             return;
         }
-        self.nis_window.push(nis / dof as f64);
+        self.nis_window.push((nis, dof));
         if self.nis_window.len() < NIS_WINDOW {
             return;
         }
-        let k = (NIS_WINDOW * dof) as f64;
-        let mean = self.nis_window.iter().sum::<f64>() / NIS_WINDOW as f64;
+        let k = self.nis_window.iter().map(|w| w.1).sum::<usize>() as f64;
+        let mean = self.nis_window.iter().map(|w| w.0).sum::<f64>() / k;
         self.nis_window.clear();
         let (lo, hi) = (chi2_quantile(k, -2.326) / k, chi2_quantile(k, 2.326) / k);
         if mean > hi || mean < lo {
@@ -730,7 +732,8 @@ impl SpeedEstimator for RadarInertial {
                 self.refusals = 0;
                 match self.filter(input, fix)? {
                     Outcome::Done(e) => Ok(*e),
-                    // A fresh start takes its fix ungated, so this needs `max_refusals` ≤ 1.
+                    // Not reached: a fresh start that cannot take its fix returns
+                    // `ImuAligning` before any refusal is counted.
                     Outcome::Diverged => Err(NoEstimate::ImuAligning {
                         fixes: 0,
                         span_s: 0.0,
