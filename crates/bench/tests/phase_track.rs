@@ -3,31 +3,20 @@
 //! from the truth as `doppler-interp`'s over the same window, and each tracked point's
 //! line-of-sight displacement within 0.1 % (+ 0.1 mm) of the geometry's.
 
-use egoradar_bench::{build_checked, embedded_suite, load_scene};
-use egoradar_estimator::{Estimate, FramePipeline, FrontEndConfig, make_estimator};
+mod common;
+
+use egoradar_estimator::Estimate;
 use egoradar_radar::{AdcFrame, FrameShape};
-use egoradar_signal::Synthesizer;
 
 #[test]
 fn phase_track_beats_doppler_interp_twice_over_2_s_and_its_odometry_holds() {
-    let e = embedded_suite()
-        .into_iter()
-        .find(|e| e.name == "speed_ugv_0p015")
-        .unwrap();
-    let scene = load_scene(&e).unwrap();
-    let seed = scene.spec.seed;
-    let world = build_checked(&e, &scene, seed).unwrap();
-    let cfg = world.radar_config().clone();
-    let synth = Synthesizer::new(&cfg, &scene.spec.signal).unwrap();
-    let mut pipe = FramePipeline::new(
-        &cfg,
-        FrontEndConfig::default(),
-        vec![
-            make_estimator("phase-track", seed).unwrap(),
-            make_estimator("doppler-interp", seed).unwrap(),
-        ],
-    )
-    .unwrap();
+    let common::SceneRig {
+        seed,
+        world,
+        cfg,
+        synth,
+        mut pipe,
+    } = common::rig("speed_ugv_0p015", &["phase-track", "doppler-interp"]);
     let frames = world.num_frames();
     let mut frame = AdcFrame::zeros(0, FrameShape::from(&cfg));
     let mut pt: Vec<Option<Estimate>> = Vec::new();

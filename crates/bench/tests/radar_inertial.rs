@@ -5,17 +5,12 @@
 //! zero-filled one by prediction, within 4σ), at most 2× its MAE with nothing lost and still
 //! below every radar-only method's.
 
-use egoradar_bench::{RunOptions, build_checked, embedded_suite, load_scene, run_scene};
-use egoradar_estimator::{FramePipeline, FrontEndConfig, METHOD_NAMES, make_estimator};
-use egoradar_radar::{AdcFrame, FrameShape};
-use egoradar_signal::Synthesizer;
+mod common;
 
-fn entry(name: &str) -> egoradar_bench::SuiteEntry {
-    embedded_suite()
-        .into_iter()
-        .find(|e| e.name == name)
-        .unwrap_or_else(|| panic!("{name} is not in the embedded suite"))
-}
+use common::entry;
+use egoradar_bench::{RunOptions, run_scene};
+use egoradar_estimator::METHOD_NAMES;
+use egoradar_radar::{AdcFrame, FrameShape};
 
 /// (estimated, frames, MAE m/s) of every method run on `name` by the bench.
 fn bench_mae(name: &str) -> Vec<(String, usize, usize, f64)> {
@@ -80,18 +75,13 @@ enum Loss {
 
 /// Per frame estimated: (frame, |error| m/s, σ m/s) of `radar-inertial` on `name`.
 fn run_with_loss(name: &str, loss: Loss) -> (u64, Vec<(u64, f64, f64)>) {
-    let e = entry(name);
-    let scene = load_scene(&e).unwrap();
-    let seed = scene.spec.seed;
-    let world = build_checked(&e, &scene, seed).unwrap();
-    let cfg = world.radar_config().clone();
-    let synth = Synthesizer::new(&cfg, &scene.spec.signal).unwrap();
-    let mut pipe = FramePipeline::new(
-        &cfg,
-        FrontEndConfig::default(),
-        vec![make_estimator("radar-inertial", seed).unwrap()],
-    )
-    .unwrap();
+    let common::SceneRig {
+        seed,
+        world,
+        cfg,
+        synth,
+        mut pipe,
+    } = common::rig(name, &["radar-inertial"]);
     let frames = world.num_frames();
     let imu = world.imu_samples(0.0, cfg.frame_period_s() * (frames + 1) as f64);
     let mut frame = AdcFrame::zeros(0, FrameShape::from(&cfg));

@@ -349,6 +349,20 @@ impl RadarInertial {
         }
     }
 
+    /// Propagate `state` through `readings` by (2) and move it to the last one.
+    fn commit(&self, state: &mut State, readings: &[Reading]) {
+        let mut m = Affine::identity();
+        let mut last = state.at;
+        let dir = Self::gamma_dir(&state.x);
+        for r in readings {
+            self.step(&mut m, &last, r, &dir);
+            last = *r;
+        }
+        state.x = m.phi * state.x + m.u;
+        state.p = m.phi * state.p * m.phi.transpose() + m.q;
+        state.at = last;
+    }
+
     /// The direction of γ in the state (for the noise across gravity).
     fn gamma_dir(x: &VS) -> Vector3<f64> {
         let g = Vector3::new(x[3], x[4], x[5]);
@@ -504,16 +518,7 @@ impl RadarInertial {
 
         // Commit the readings up to the frame's start.
         let before = Self::readings(imu, state.at.t_s, ta)?;
-        let mut cur = Affine::identity();
-        let mut last = state.at;
-        let dir = Self::gamma_dir(&state.x);
-        for r in &before {
-            self.step(&mut cur, &last, r, &dir);
-            last = *r;
-        }
-        state.x = cur.phi * state.x + cur.u;
-        state.p = cur.phi * state.p * cur.phi.transpose() + cur.q;
-        state.at = last;
+        self.commit(&mut state, &before);
 
         // The frame's states as affine maps of the committed one, and their time mean.
         let inside = Self::readings(imu, state.at.t_s, tb)?;
@@ -624,16 +629,7 @@ impl RadarInertial {
         let v_out = Vector3::new(xbar[0], xbar[1], xbar[2]) + lever;
         let cov = hv * state.p * hv.transpose() + q_bar.fixed_view::<3, 3>(0, 0);
         // Commit the frame's readings.
-        let mut c = Affine::identity();
-        let mut last = state.at;
-        let dir = Self::gamma_dir(&state.x);
-        for r in &inside {
-            self.step(&mut c, &last, r, &dir);
-            last = *r;
-        }
-        state.x = c.phi * state.x + c.u;
-        state.p = c.phi * state.p * c.phi.transpose() + c.q;
-        state.at = last;
+        self.commit(&mut state, &inside);
         if !(state.x.iter().all(|x| x.is_finite())
             && state.p.iter().all(|x| x.is_finite())
             && v_out.iter().all(|x| x.is_finite()))
