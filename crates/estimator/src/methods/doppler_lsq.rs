@@ -211,15 +211,14 @@ pub(crate) fn measure_point(
 /// [`crate::fit::fit_velocity`]. An empty or too small set is `NoEstimate::Underdetermined`;
 /// an exactly determined one too, unless `allow_exact` (the history is its redundancy).
 pub(crate) fn robust_velocity(
-    ms: &[PointMeasurement],
+    pts: &[PointSigma],
     model: VelocityModel,
     huber_k: f64,
     max_cond: f64,
     allow_exact: bool,
 ) -> Result<VelocityFit, NoEstimate> {
-    let pts: Vec<PointSigma> = ms.iter().map(PointMeasurement::sigma).collect();
     fit_velocity(
-        &pts,
+        pts,
         model,
         &FitOptions {
             huber_k: Some(huber_k),
@@ -256,8 +255,13 @@ impl SpeedEstimator for DopplerLsq {
             input.heading_prior_rad(),
             prm.min_elevation_spread_rad,
         );
-        let mut fit =
-            robust_velocity(&ms, model, prm.huber_k, prm.max_cond, seg.history_redundant)?;
+        let mut fit = robust_velocity(
+            &pts,
+            model,
+            prm.huber_k,
+            prm.max_cond,
+            seg.history_redundant,
+        )?;
         self.pool.widen(&mut fit);
         let v = fit.velocity_m_s;
         if let (Some(gate), Some(pr)) = (prm.tangential_gate_rad, &prev)

@@ -40,19 +40,19 @@
 
 use super::FrontEndCache;
 use super::Segmenter;
-use super::doppler_lsq::{PointMeasurement, measure_point};
+use super::doppler_lsq::{DopplerLsqParams, PointMeasurement, measure_point, robust_velocity};
 use crate::crb::PointSigma;
 use crate::estimate::{Estimate, FrameInput, LosTrack, NoEstimate, SpeedEstimator};
-use crate::fit::{FitOptions, choose_model, fit_velocity};
+use crate::fit::choose_model;
 use crate::frontend::FrontEndConfig;
-use crate::segment::SegmentParams;
 use std::collections::VecDeque;
 use std::f64::consts::PI;
 
 /// Settings (defaults in the module docs; chosen, not measured).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct PhaseTrackParams {
-    pub segment: SegmentParams,
+    /// The segmentation, the per-point refinement and the velocity fit: `doppler-lsq`'s.
+    pub refine: DopplerLsqParams,
     /// Sliding window of the displacement fit (s).
     pub window_s: f64,
     /// Samples a track needs before it gives a radial velocity.
@@ -71,17 +71,12 @@ pub(crate) struct PhaseTrackParams {
     /// Association gates: range (range bins) and azimuth (rad).
     pub assoc_range_bins: f64,
     pub assoc_azimuth_rad: f64,
-    /// doppler-lsq's angle floor and fit settings.
-    pub angle_sigma_floor_rad: f64,
-    pub huber_k: f64,
-    pub max_cond: f64,
-    pub min_elevation_spread_rad: f64,
 }
 
 impl Default for PhaseTrackParams {
     fn default() -> Self {
         PhaseTrackParams {
-            segment: SegmentParams::default(),
+            refine: DopplerLsqParams::default(),
             window_s: 2.0,
             min_samples: 3,
             max_bridge_sigma_rad: PI / 8.0,
@@ -90,10 +85,6 @@ impl Default for PhaseTrackParams {
             phase_sigma_floor_rad: 0.05,
             assoc_range_bins: 2.0,
             assoc_azimuth_rad: 3f64.to_radians(),
-            angle_sigma_floor_rad: 0.05f64.to_radians(),
-            huber_k: 1.345,
-            max_cond: 1e4,
-            min_elevation_spread_rad: 10f64.to_radians(),
         }
     }
 }
@@ -210,13 +201,13 @@ impl SpeedEstimator for PhaseTrack {
         let lambda = timing.wavelength_m;
         let seg = self
             .segmenter
-            .segment(p, input.t_s, input.prior, &prm.segment)?;
+            .segment(p, input.t_s, input.prior, &prm.refine.segment)?;
         let ms: Vec<(PointMeasurement, f64, f64)> = seg
             .static_idx
             .iter()
             .filter_map(|&i| {
                 let pt = &p.points[i];
-                measure_point(p, pt, prm.angle_sigma_floor_rad).map(|m| {
+                measure_point(p, pt, prm.refine.angle_sigma_floor_rad).map(|m| {
                     // Phase σ of the beamformed phasor: 1/√(2·SNR) at the point's integrated SNR.
                     let snr = 10f64.powf(pt.snr_db / 10.0);
                     let sp = (1.0 / (2.0 * snr).sqrt()).max(prm.phase_sigma_floor_rad);
@@ -348,24 +339,22 @@ impl SpeedEstimator for PhaseTrack {
         let model = choose_model(
             &pts,
             input.heading_prior_rad(),
-            prm.min_elevation_spread_rad,
+            prm.refine.min_elevation_spread_rad,
         );
-        if pts.len() < model.unknowns() + usize::from(!seg.history_redundant) {
+        let needed = model.unknowns() + usize::from(!seg.history_redundant);
+        if pts.len() < needed {
             return Err(NoEstimate::PhaseNotLocked {
                 locked: pts.len(),
-                needed: model.unknowns() + usize::from(!seg.history_redundant),
+                needed,
                 lost,
             });
         }
-        let fit = fit_velocity(
+        let fit = robust_velocity(
             &pts,
             model,
-            &FitOptions {
-                huber_k: Some(prm.huber_k),
-                max_cond: prm.max_cond,
-                allow_exact: seg.history_redundant,
-                ..FitOptions::default()
-            },
+            prm.refine.huber_k,
+            prm.refine.max_cond,
+            seg.history_redundant,
         )?;
         let mut e = super::estimate_of_fit(&fit, input.prior, &timing, pts.len(), seg.labels)?;
         e.diagnostics.los_tracks = los;

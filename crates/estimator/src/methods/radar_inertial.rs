@@ -723,7 +723,7 @@ impl SpeedEstimator for RadarInertial {
         match self.filter(input, fix)? {
             Outcome::Done(e) => Ok(*e),
             Outcome::Diverged => {
-                // Three fixes in a row disagreed with the prediction: start again from this one.
+                // The widened update could not be made either: start again from this fix.
                 self.state = None;
                 self.refusals = 0;
                 match self.filter(input, fix)? {
