@@ -197,6 +197,31 @@ case("bench_zero_frames", ["bench", "suite_zero", "--out", "out"], ["suite_zero/
 case("sweep_headon_past_vmax", ["sweep", "scene/headon_past_vmax.toml", "--speed", "0.1,0.2", "--out", "out"], ["scene/headon_past_vmax.toml", "movers[0].speed_m_s", "max velocity"])
 case("view_headon_past_vmax", ["view", "scene/headon_past_vmax.toml", "--out", "out.rrd"], ["scene/headon_past_vmax.toml", "movers[0].speed_m_s", "max velocity"])
 case("view_zero_frames", ["view", "scene/zero_frames.toml", "--out", "out.rrd"], ["scene/zero_frames.toml", "0 frames"])
+# Found by a fuzzing helper session (stop 17).
+t = GOOD.replace("speed_m_s = 0.3", "speed_profile = [[0.0, 0.1, 7.0]]")
+scene_case("knot_three_numbers", t, [lc(t, "speed_profile"), "platform.speed_profile", "exactly 2 numbers"])
+MOVER3 = GOOD + '[[movers]]\nkind = "car"\nwaypoints_m = [[0.0, 3.0, 5.0], [1.0, 3.0, 7.0]]\nspeed_m_s = 0.3\n'
+scene_case("waypoint_three_numbers", MOVER3, [lc(MOVER3, "waypoints_m"), "movers[0].waypoints_m", "exactly 2 numbers"])
+t = GOOD.replace("seed = 1\n", "seed = 1\nseed = 2\n")
+scene_case("duplicate_key", t, [":4:", "seed", "duplicate key"])
+PERSON_FAST = GOOD + '[[movers]]\nkind = "person"\nwaypoints_m = [[0.0, 3.0], [1.0, 3.0]]\nspeed_m_s = 0.3\ngait_hz = 1e9\n'
+scene_case("gait_1e9", PERSON_FAST, [lc(PERSON_FAST, "gait_hz"), "movers[0].gait_hz", "[0, 5]"])
+t = GOOD.replace(PLAT, PLAT + "[platform.ugv]\nsuspension_mm = 1e6\n")
+scene_case("suspension_huge", t, [lc(t, "suspension_mm"), "platform.ugv.suspension_mm", "[0, 50]"])
+t = GOOD + "[signal]\ntx_power_dbm = 1e5\n"
+scene_case("tx_power_1e5", t, [lc(t, "tx_power_dbm"), "signal.tx_power_dbm", "1e5"])
+t = GOOD + "[signal]\nadc_full_scale_dbm = -1e300\n"
+w("scene/full_scale_tiny.toml", t)
+case("simulate_full_scale_tiny", ["simulate", "scene/full_scale_tiny.toml", "--out", "out"], ["scene/full_scale_tiny.toml", "signal.adc_full_scale_dbm"])
+w("radar/rx_gain_3000.cfg", PAPER.replace(" 0 0 30\n", " 0 0 3000\n"))
+t = GOOD.replace("../radar/paper.cfg", "../radar/rx_gain_3000.cfg")
+scene_case("cfg_rx_gain_3000", t, [":1:", "radar_cfg", "rx_gain_3000.cfg", "rxGain 3000"])
+case("simulate_rerun_cfg_rx_gain_3000", ["simulate", "scene/cfg_rx_gain_3000.toml", "--out", "out", "--rerun", "out.rrd"], ["scene/cfg_rx_gain_3000.toml", "rxGain"])
+case("sweep_point_past_vmax", ["sweep", "scene/good.toml", "--speed", "0.1,5.0", "--frames", "1", "--out", "out"], ["scene/good.toml", "sweep point speed_m_s=5", "max velocity"])
+case("sweep_too_many_points", ["sweep", "scene/good.toml", "--speed", "0.1:0.2:lin100000000", "--out", "out"], ["--speed", "at most 10000"])
+case("cli_jobs_10000", ["bench", "suite_zero", "--jobs", "10000", "--out", "out"], ["--jobs", "10000"])
+w("not_a_dir", "a file\n")
+case("bench_rerun_under_a_file", ["bench", "suite_zero", "--rerun", "not_a_dir/r", "--out", "out"], ["--rerun", "not_a_dir/r"])
 
 # ---------------------------------------------------------------- .bin (`estimate`)
 TINY = """sensorStop
@@ -243,6 +268,8 @@ capture("nan_truth", {"adc_data.bin": bytes(FRAME), "radar.cfg": TINY, "truth.cs
 case("capture_nan_truth", ["estimate", "capture_nan_truth"], ["capture_nan_truth/truth.csv", "line 2", "speed_m_s"])
 capture("empty_bin", {"adc_data.bin": b"", "radar.cfg": TINY})
 case("capture_empty_bin", ["estimate", "capture_empty_bin"], ["capture_empty_bin/adc_data.bin", "no frame"])
+capture("empty_imu", {"adc_data.bin": bytes(FRAME), "radar.cfg": TINY, "imu.csv": ""})
+case("capture_empty_imu", ["estimate", "capture_empty_imu"], ["capture_empty_imu/imu.csv", "line 1", "empty file"])
 case("estimate_out_partial", ["estimate", "--strict", "--bin", "bin/truncated.bin", "--cfg", "bin/tiny.cfg", "--out", "est.csv"], ["bin/truncated.bin"])
 
 # ---------------------------------------------------------------- CLI arguments

@@ -256,9 +256,10 @@ fn estimate_rerun_records_every_method_truth_and_errors() {
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("must end in .rrd"));
-    // A failure after recording started (the CSV cannot be written) still finalises the file.
+    // A failure after recording started (the CSV cannot be written) leaves no recording, nor
+    // its staged file: a failed command writes nothing.
     let failed = tmp.path().join("failed.rrd");
-    let full = Path::new("/dev/full").exists().then(|| {
+    if Path::new("/dev/full").exists() {
         let o = egoradar(
             &[
                 "estimate",
@@ -276,8 +277,14 @@ fn estimate_rerun_records_every_method_truth_and_errors() {
             "{}",
             String::from_utf8_lossy(&o.stderr)
         );
-        assert!(failed.exists());
-    });
+        assert!(!failed.exists());
+        let staged: Vec<_> = std::fs::read_dir(tmp.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().contains(".partial"))
+            .collect();
+        assert!(staged.is_empty(), "{staged:?}");
+    }
 
     let Some(py) = checker_python() else {
         return;
@@ -299,9 +306,6 @@ fn estimate_rerun_records_every_method_truth_and_errors() {
         }
     }
     check(&py, &rrd, &entities);
-    if full.is_some() {
-        check(&py, &failed, &["radar/points".to_string()]);
-    }
 
     // The values: truth from truth.csv, each method's speed from the CSV, error = their
     // difference; a point cloud every frame; no world (a capture has none).

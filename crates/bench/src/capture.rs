@@ -114,6 +114,8 @@ pub(crate) fn fnv1a64(parts: &[&[u8]]) -> u64 {
 pub struct Staged {
     dir: PathBuf,
     names: Vec<String>,
+    /// Files of this writer's set that a commit removes when this run did not write them.
+    owned: Vec<String>,
     _regs: Vec<crate::cleanup::Registration>,
     created_dir: Option<crate::cleanup::Registration>,
     committed: bool,
@@ -125,6 +127,7 @@ impl Staged {
         Staged {
             dir: dir.to_path_buf(),
             names: Vec::new(),
+            owned: Vec::new(),
             _regs: Vec::new(),
             created_dir: None,
             committed: false,
@@ -164,8 +167,27 @@ impl Staged {
         self._regs.push(reg);
         Ok(BufWriter::new(f))
     }
-    /// Rename every staged file into place.
+    /// `name` belongs to this writer's set of files although this run may not write it (an
+    /// optional output): a commit without it removes a previous run's `name` from the folder,
+    /// so a folder never mixes two runs.
+    pub fn owns(&mut self, name: &str) {
+        self.owned.push(name.to_string());
+    }
+    /// Rename every staged file into place (and remove the owned files not written).
     pub fn commit(mut self) -> Result<(), CaptureError> {
+        for name in self.owned.iter().filter(|n| !self.names.contains(n)) {
+            let p = self.dir.join(name);
+            match std::fs::remove_file(&p) {
+                Ok(()) => {}
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(source) => {
+                    return Err(CaptureError::Io {
+                        path: p.display().to_string(),
+                        source,
+                    });
+                }
+            }
+        }
         for name in &self.names {
             let (from, to) = (self.tmp(name), self.dir.join(name));
             std::fs::rename(&from, &to).map_err(|source| CaptureError::Io {
@@ -229,6 +251,8 @@ pub fn write_capture(
     let synth = Synthesizer::new(cfg, &scene.signal_settings())
         .map_err(|source| CaptureError::Signal { frame: 0, source })?;
     let mut st = Staged::in_new_dir(dir)?;
+    // Written only in a world with motion-capture truth.
+    st.owns("truth_mocap.csv");
     let cfg_text = cfg.to_cfg_string();
     let mut cfg_w = st.create("radar.cfg")?;
     let p_cfg = st.tmp("radar.cfg");

@@ -13,7 +13,7 @@ use egoradar_viz::model::{
 use egoradar_viz::{Recorder, VizError};
 use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion};
 use num_complex::Complex64;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Azimuth cells of the range–azimuth heatmap (sin θ uniformly in [−1, 1]).
 pub(crate) const AZIMUTH_CELLS: usize = 64;
@@ -274,24 +274,53 @@ pub(crate) fn world_frame(world: &SimWorld, ft: &FrameTruth) -> WorldFrame {
     }
 }
 
-/// One recording: a scene (with its world) or a real capture (without).
+/// One recording: a scene (with its world) or a real capture (without). It is written under
+/// a staging name beside its target, `.NAME.partial-PID`, and moved into place by
+/// [`RunRecorder::finish`]; dropped unfinished (the command failed), the staged file is
+/// removed, so a failed run leaves no recording behind.
 pub struct RunRecorder {
-    rec: Recorder,
+    /// `None` once finished or dropped.
+    rec: Option<Recorder>,
+    stage: PathBuf,
+    target: PathBuf,
     /// An interruption (SIGINT/SIGTERM) removes the unfinished file ([`crate::cleanup`]).
     _unfinished: crate::cleanup::Registration,
 }
 
 impl RunRecorder {
-    /// Create `path`; with a world, log its static geometry once.
+    /// Create the recording for `path`; with a world, log its static geometry once.
     pub fn create(path: &Path, world: Option<&SimWorld>) -> Result<Self, VizError> {
-        let (mut rec, reg) =
-            crate::cleanup::staged_file(path, || Recorder::create(path, "egoradar"))?;
-        if let Some(w) = world {
-            rec.log_static_world(&world_static(w))?;
-        }
-        Ok(RunRecorder {
-            rec,
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let stage = path.with_file_name(crate::staging::staging_name(&name));
+        let (rec, reg) =
+            crate::cleanup::staged_file(&stage, || Recorder::create(&stage, "egoradar")).map_err(
+                |e| match e {
+                    // Name the file the user asked for, not its staging name.
+                    VizError::Create { source, .. } => VizError::Create {
+                        path: path.to_path_buf(),
+                        source,
+                    },
+                    other => other,
+                },
+            )?;
+        let mut r = RunRecorder {
+            rec: Some(rec),
+            stage,
+            target: path.to_path_buf(),
             _unfinished: reg,
+        };
+        if let Some(w) = world {
+            r.recorder()?.log_static_world(&world_static(w))?;
+        }
+        Ok(r)
+    }
+
+    fn recorder(&mut self) -> Result<&mut Recorder, VizError> {
+        self.rec.as_mut().ok_or_else(|| VizError::Finished {
+            path: self.target.clone(),
         })
     }
 
@@ -360,17 +389,42 @@ impl RunRecorder {
                 .collect(),
             snr_db,
         };
-        self.rec.log_frame(frame, t_s, wf, rv.as_ref(), &series)
+        self.recorder()?
+            .log_frame(frame, t_s, wf, rv.as_ref(), &series)
     }
 
     /// Log a warning on the text log.
     pub fn warn(&mut self, frame: u64, text: &str) -> Result<(), VizError> {
-        self.rec.log_warning(frame, text)
+        self.recorder()?.log_warning(frame, text)
     }
 
-    /// Finalise the file (its footer is also written on drop).
-    pub fn finish(self) -> Result<(), VizError> {
-        self.rec.finish()
+    /// Finalise the file and move it into place.
+    pub fn finish(mut self) -> Result<(), VizError> {
+        let Some(rec) = self.rec.take() else {
+            return Err(VizError::Finished {
+                path: self.target.clone(),
+            });
+        };
+        let moved = rec.finish().and_then(|()| {
+            std::fs::rename(&self.stage, &self.target).map_err(|e| VizError::NotWritten {
+                path: self.target.clone(),
+                reason: format!("moving {} into place: {e}", self.stage.display()),
+            })
+        });
+        if moved.is_err() {
+            let _ = std::fs::remove_file(&self.stage);
+        }
+        moved
+    }
+}
+
+impl Drop for RunRecorder {
+    /// Unfinished (an error on the way): close the staged file and remove it.
+    fn drop(&mut self) {
+        if let Some(rec) = self.rec.take() {
+            drop(rec);
+            let _ = std::fs::remove_file(&self.stage);
+        }
     }
 }
 

@@ -10,6 +10,12 @@
 use crate::cleanup::{Registration, staged_tree};
 use std::path::{Path, PathBuf};
 
+/// The staging name of an output called `name`: `.NAME.partial-PID` (a hidden sibling, unique
+/// to this process, so the final move is a rename on one file system).
+pub(crate) fn staging_name(name: &str) -> String {
+    format!(".{name}.partial-{}", std::process::id())
+}
+
 /// An output directory being written; see the module doc.
 #[derive(Debug)]
 pub struct StagedDir {
@@ -41,7 +47,7 @@ impl StagedDir {
             _ => PathBuf::from("."),
         };
         std::fs::create_dir_all(&parent).map_err(|e| io_at(&parent, e))?;
-        let stage = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        let stage = parent.join(staging_name(&name));
         if stage.exists() {
             std::fs::remove_dir_all(&stage).map_err(|e| io_at(&stage, e))?;
         }

@@ -57,6 +57,18 @@ pub enum SweepError {
         /// What is wrong.
         msg: String,
     },
+    /// A point of the sweep is bad input (a speed past v_max, a value out of its key's
+    /// range): refused before anything runs or is written.
+    #[error("{path}: sweep point {point}: {msg}")]
+    Point {
+        /// Template file.
+        path: String,
+        /// The point, `param=value`.
+        point: String,
+        /// The scene validation's message (field and reason; its line would be of the
+        /// generated scene, not the template's).
+        msg: String,
+    },
     /// The template is not a TOML table or lacks a key the sweep sets.
     #[error("{path}: {msg}")]
     Template {
@@ -67,7 +79,11 @@ pub enum SweepError {
     },
 }
 
-/// Parse `start:stop:logN`, `start:stop:linN` or a comma list `a,b,c`.
+/// Most values one sweep parameter takes (each is a scene run of `--frames` frames).
+pub(crate) const MAX_SWEEP_POINTS: usize = 10_000;
+
+/// Parse `start:stop:logN`, `start:stop:linN` or a comma list `a,b,c` (at most
+/// [`MAX_SWEEP_POINTS`] values).
 pub fn parse_values(flag: &str, s: &str) -> Result<Vec<f64>, SweepError> {
     let err = |msg: String| SweepError::Spec {
         param: flag.to_string(),
@@ -97,6 +113,11 @@ pub fn parse_values(flag: &str, s: &str) -> Result<Vec<f64>, SweepError> {
             if n < 2 {
                 return Err(err("at least 2 points".into()));
             }
+            if n > MAX_SWEEP_POINTS {
+                return Err(err(format!(
+                    "{n} points: at most {MAX_SWEEP_POINTS} per parameter"
+                )));
+            }
             if log && (a <= 0.0 || b <= 0.0) {
                 return Err(err("a log sweep needs positive ends".into()));
             }
@@ -120,6 +141,12 @@ pub fn parse_values(flag: &str, s: &str) -> Result<Vec<f64>, SweepError> {
     };
     if v.is_empty() {
         return Err(err("no values".into()));
+    }
+    if v.len() > MAX_SWEEP_POINTS {
+        return Err(err(format!(
+            "{} points: at most {MAX_SWEEP_POINTS} per parameter",
+            v.len()
+        )));
     }
     Ok(v)
 }
@@ -268,24 +295,42 @@ pub fn run_sweep(
         .iter()
         .map(|&(p, v)| apply(&template.text, &path, p, v, snr))
         .collect::<Result<Vec<_>, _>>()?;
+    let entries: Vec<SuiteEntry> = points
+        .iter()
+        .zip(texts)
+        .map(|(&(param, value), text)| SuiteEntry {
+            name: format!("{}={value}", param.name()),
+            text,
+            origin: match &template.origin {
+                Origin::File(p) => Origin::File(p.clone()),
+                Origin::Embedded => Origin::Embedded,
+            },
+            realism: template.realism,
+        })
+        .collect();
+    // Every point's scene validation (schema, ranges, limits, the platform's speed against
+    // v_max) before anything runs: a bad point is bad input, not a row of the outputs.
+    entries
+        .par_iter()
+        .map(|e| match crate::run::load(e) {
+            Ok(_) => Ok(()),
+            Err(f) => Err(SweepError::Point {
+                path: path.clone(),
+                point: e.name.clone(),
+                msg: match &f.cause {
+                    crate::run::FailureCause::Load(s) => format!("{}: {}", s.field, s.kind),
+                    other => other.to_string(),
+                },
+            }),
+        })
+        .collect::<Result<Vec<()>, _>>()?;
     Ok(points
         .par_iter()
-        .zip(texts)
-        .map(|(&(param, value), text)| {
-            let entry = SuiteEntry {
-                name: format!("{}={value}", param.name()),
-                text,
-                origin: match &template.origin {
-                    Origin::File(p) => Origin::File(p.clone()),
-                    Origin::Embedded => Origin::Embedded,
-                },
-                realism: template.realism,
-            };
-            SweepPoint {
-                param,
-                value,
-                rows: run_scene(&entry, opts, on_event).map(|r| r.rows),
-            }
+        .zip(entries)
+        .map(|(&(param, value), entry)| SweepPoint {
+            param,
+            value,
+            rows: run_scene(&entry, opts, on_event).map(|r| r.rows),
         })
         .collect())
 }

@@ -22,7 +22,7 @@ pub const IMU_CSV_HEADER: &str = "t_s,ax_m_s2,ay_m_s2,az_m_s2,gx_rad_s,gy_rad_s,
 
 /// An `imu.csv` that cannot be read; names the line and column.
 #[derive(Debug, thiserror::Error)]
-#[error("line {line}: {field}: {msg}")]
+#[error("line {line}: {}{msg}", if field.is_empty() { String::new() } else { format!("{field}: ") })]
 pub struct ImuCsvError {
     /// 1-based line.
     pub line: usize,
@@ -55,6 +55,7 @@ pub fn write_imu_csv<W: Write>(mut w: W, samples: &[ImuSample]) -> std::io::Resu
 pub fn read_imu_csv<R: BufRead>(r: R) -> Result<Vec<ImuSample>, ImuCsvError> {
     let names: Vec<&str> = IMU_CSV_HEADER.split(',').collect();
     let mut out: Vec<ImuSample> = Vec::new();
+    let mut header = false;
     for (i, line) in r.lines().enumerate() {
         let n = i + 1;
         let line = line.map_err(|e| ImuCsvError {
@@ -71,6 +72,7 @@ pub fn read_imu_csv<R: BufRead>(r: R) -> Result<Vec<ImuSample>, ImuCsvError> {
                     msg: format!("expected '{IMU_CSV_HEADER}'"),
                 });
             }
+            header = true;
             continue;
         }
         if line.trim().is_empty() {
@@ -110,6 +112,13 @@ pub fn read_imu_csv<R: BufRead>(r: R) -> Result<Vec<ImuSample>, ImuCsvError> {
             t_s: v[0],
             accel_m_s2: [v[1], v[2], v[3]],
             gyro_rad_s: [v[4], v[5], v[6]],
+        });
+    }
+    if !header {
+        return Err(ImuCsvError {
+            line: 1,
+            field: "header".into(),
+            msg: format!("empty file: expected '{IMU_CSV_HEADER}'"),
         });
     }
     Ok(out)

@@ -8,6 +8,7 @@
 mod bin_io;
 mod cfg;
 mod device;
+pub mod exact_array;
 mod frame;
 mod geometry;
 mod imu;

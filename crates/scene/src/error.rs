@@ -35,7 +35,11 @@ pub enum SceneErrorKind {
         reason: String,
     },
     /// A speed above the radar's unambiguous maximum `λ_eff/(4T)` (`RadarConfig::velocity_axis`).
-    #[error("speed {speed_m_s:.4} m/s exceeds the radar's max velocity {max_m_s:.4} m/s")]
+    #[error(
+        "speed {} m/s exceeds the radar's max velocity {} m/s",
+        two_apart(*speed_m_s, *max_m_s).0,
+        two_apart(*speed_m_s, *max_m_s).1
+    )]
     SpeedAboveMax {
         /// The offending speed (m/s).
         speed_m_s: f64,
@@ -96,6 +100,26 @@ fn floor_char_boundary(text: &str, mut pos: usize) -> usize {
         pos -= 1;
     }
     pos
+}
+
+/// Two numbers with as many decimals (4 to 12) as it takes to show them apart, in exponent
+/// form when huge (a speed of 1e308 m/s is not three hundred digits).
+fn two_apart(a: f64, b: f64) -> (String, String) {
+    if a.abs().max(b.abs()) >= 1e6 {
+        let f = |x: f64| {
+            if x.abs() >= 1e6 {
+                format!("{x:.4e}")
+            } else {
+                format!("{x:.4}")
+            }
+        };
+        return (f(a), f(b));
+    }
+    let mut p = 4;
+    while p < 12 && format!("{a:.p$}") == format!("{b:.p$}") {
+        p += 1;
+    }
+    (format!("{a:.p$}"), format!("{b:.p$}"))
 }
 
 #[cfg(test)]

@@ -282,9 +282,16 @@ impl Scene {
             Ok(r) => r,
             Err(e) => {
                 let pos = e.span().map(|s| s.start).unwrap_or(0);
+                // The parser's "duplicate key" points at the key (or table name) but does not
+                // name it: name it.
+                let field = if e.message().starts_with("duplicate key") {
+                    key_at(text, pos)
+                } else {
+                    String::new()
+                };
                 return Err(loc.at_pos(
                     pos,
-                    String::new(),
+                    field,
                     SceneErrorKind::Syntax(first_line(e.message())),
                 ));
             }
@@ -382,6 +389,14 @@ fn first_line(s: &str) -> String {
         .filter(|l| !l.is_empty())
         .collect::<Vec<_>>()
         .join("; ")
+}
+
+/// The bare or dotted key (or table name) that starts at byte `pos` of `text`: up to `=`,
+/// `]` or the end of the line, trimmed.
+fn key_at(text: &str, pos: usize) -> String {
+    let rest = text.get(pos..).unwrap_or("");
+    let end = rest.find(['=', ']', '\n']).unwrap_or(rest.len());
+    rest[..end].trim().trim_matches('"').to_string()
 }
 
 #[cfg(test)]

@@ -83,7 +83,7 @@ pub struct PlatformSpec {
     /// `ugv`, `uav` or `handheld`.
     pub kind: PlatformKind,
     /// Platform origin at t = 0, world (m). UGV: on the ground; UAV: altitude in z.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "egoradar_radar::exact_array::array")]
     pub start_m: [f64; 3],
     /// Direction of travel / of the platform x axis at t = 0, counter-clockwise from world +x (deg).
     #[serde(default)]
@@ -91,6 +91,10 @@ pub struct PlatformSpec {
     /// Constant speed along the path (m/s); exclusive with `speed_profile`.
     pub speed_m_s: Option<f64>,
     /// Speed knots `[[t_s, speed_m_s], …]`, linear between knots, held before/after (m/s).
+    #[serde(
+        default,
+        deserialize_with = "egoradar_radar::exact_array::option_vec_of_arrays"
+    )]
     pub speed_profile: Option<Vec<[f64; 2]>>,
     /// Path geometry from the start (straight forever when empty).
     #[serde(default)]
@@ -125,7 +129,7 @@ pub struct PathSegmentSpec {
 #[serde(deny_unknown_fields)]
 pub struct MountSpec {
     /// Radar origin (RX1) in the platform frame (m).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "egoradar_radar::exact_array::array")]
     pub position_m: [f64; 3],
     /// Boresight rotated toward the platform's left (+y), about platform z (deg).
     #[serde(default)]
@@ -304,6 +308,10 @@ pub struct ReflectorSpec {
     pub kind: ReflectorKind,
     /// Position (m): point/corner centre; chair/box/absorber base centre; floor centre
     /// `[x, y, z]` with z the floor height.
+    #[serde(
+        default,
+        deserialize_with = "egoradar_radar::exact_array::option_array"
+    )]
     pub position_m: Option<[f64; 3]>,
     /// RCS (dBsm), any finite value.
     pub rcs_dbsm: Option<f64>,
@@ -318,8 +326,16 @@ pub struct ReflectorSpec {
     /// Box/absorber size `[x, y, z]` (m), or floor size `[x, y]` in its first two entries.
     pub size_m: Option<Vec<f64>>,
     /// Wall start on the floor plan `[x, y]` (m).
+    #[serde(
+        default,
+        deserialize_with = "egoradar_radar::exact_array::option_array"
+    )]
     pub start_m: Option<[f64; 2]>,
     /// Wall end on the floor plan `[x, y]` (m).
+    #[serde(
+        default,
+        deserialize_with = "egoradar_radar::exact_array::option_array"
+    )]
     pub end_m: Option<[f64; 2]>,
     /// Wall height (m).
     pub height_m: Option<f64>,
@@ -350,15 +366,24 @@ pub struct MoverSpec {
     /// Kind.
     pub kind: MoverKind,
     /// Waypoints `[[x, y], …]` on the floor (m), at least two.
+    #[serde(deserialize_with = "egoradar_radar::exact_array::vec_of_arrays")]
     pub waypoints_m: Vec<[f64; 2]>,
     /// Constant speed (m/s); exclusive with `speed_profile`.
     pub speed_m_s: Option<f64>,
     /// Speed knots `[[t_s, speed_m_s], …]`.
+    #[serde(
+        default,
+        deserialize_with = "egoradar_radar::exact_array::option_vec_of_arrays"
+    )]
     pub speed_profile: Option<Vec<[f64; 2]>>,
     /// Radius of the arcs rounding the corners (m).
     #[serde(default = "d_corner")]
     pub corner_radius_m: f64,
     /// Car: box size `[x, y, z]` (m); person: ignored.
+    #[serde(
+        default,
+        deserialize_with = "egoradar_radar::exact_array::option_array"
+    )]
     pub box_size_m: Option<[f64; 3]>,
     /// RCS of each scatterer of the car's box edges or the person's torso (dBsm).
     pub rcs_dbsm: Option<f64>,

@@ -17,6 +17,26 @@ type R = Result<(), SceneError>;
 /// lost in f64 rounding and squared lengths start to overflow; no indoor or field scene needs it.
 pub(crate) const MAX_COORD_M: f64 = 1e6;
 
+/// Largest UGV suspension heave amplitude (mm): a ground robot's body on its wheels moves by
+/// millimetres indoors; 50 mm is rough terrain.
+const MAX_SUSPENSION_MM: f64 = 50.0;
+/// Largest suspension pitch or roll amplitude (deg).
+const MAX_TILT_DEG: f64 = 10.0;
+/// Largest UAV rotor-vibration amplitude (µm): airframe vibration is microns to tens of
+/// microns; at 1 mm and 150 Hz the airframe would move at ≈ 1 m/s.
+const MAX_VIBRATION_UM: f64 = 1000.0;
+/// Highest UAV rotor-vibration frequency (Hz): blade-pass frequencies of small rotors are
+/// hundreds of hertz.
+const MAX_VIBRATION_HZ: f64 = 2000.0;
+/// Highest frequency of a body's bob or swing (Hz).
+const MAX_BODY_HZ: f64 = 10.0;
+/// Highest step frequency of a walker or of the hand carrying the radar (Hz): walking is
+/// ≈ 1.8 Hz, running ≈ 3 Hz.
+const MAX_GAIT_HZ: f64 = 5.0;
+/// Largest corner-reflector edge (m): calibration trihedrals are centimetres to decimetres;
+/// a 2 m one is already ≈ +67 dBsm at 77 GHz.
+const MAX_CORNER_EDGE_M: f64 = 2.0;
+
 /// Range of an RCS given in dBsm: −100 dBsm (1e-10 m², far below any noise floor) to
 /// +100 dBsm (1e10 m², beyond any real target); outside it 10^(x/10) under- or overflows in
 /// the radar equation.
@@ -356,25 +376,63 @@ pub(crate) fn validate(
             ));
         }
     }
+    // Upper bounds: wide around any ground robot, drone or hand (beyond them the motion, not
+    // the key, would be blamed by the v_max check that follows).
     if let Some(u) = &pl.ugv {
-        non_negative(loc, "platform.ugv.suspension_mm", u.suspension_mm)?;
-        non_negative(
+        within(
+            loc,
+            "platform.ugv.suspension_mm",
+            u.suspension_mm,
+            0.0,
+            MAX_SUSPENSION_MM,
+            " mm",
+        )?;
+        within(
             loc,
             "platform.ugv.suspension_pitch_deg",
             u.suspension_pitch_deg,
+            0.0,
+            MAX_TILT_DEG,
+            " deg",
         )?;
-        non_negative(
+        within(
             loc,
             "platform.ugv.suspension_roll_deg",
             u.suspension_roll_deg,
+            0.0,
+            MAX_TILT_DEG,
+            " deg",
         )?;
     }
     if let Some(u) = &pl.uav {
         positive(loc, "platform.uav.mass_kg", u.mass_kg)?;
-        non_negative(loc, "platform.uav.vibration_um", u.vibration_um)?;
+        within(
+            loc,
+            "platform.uav.vibration_um",
+            u.vibration_um,
+            0.0,
+            MAX_VIBRATION_UM,
+            " um",
+        )?;
         positive(loc, "platform.uav.vibration_hz", u.vibration_hz)?;
+        within(
+            loc,
+            "platform.uav.vibration_hz",
+            u.vibration_hz,
+            0.0,
+            MAX_VIBRATION_HZ,
+            " Hz",
+        )?;
         non_negative(loc, "platform.uav.bob_cm", u.bob_cm)?;
         positive(loc, "platform.uav.bob_hz", u.bob_hz)?;
+        within(
+            loc,
+            "platform.uav.bob_hz",
+            u.bob_hz,
+            0.0,
+            MAX_BODY_HZ,
+            " Hz",
+        )?;
         non_negative(loc, "platform.uav.wobble_deg", u.wobble_deg)?;
         if u.wobble_deg > 20.0 {
             return Err(inv(loc, "platform.uav.wobble_deg", "must be <= 20 deg"));
@@ -390,6 +448,14 @@ pub(crate) fn validate(
     }
     if let Some(h) = &pl.handheld {
         positive(loc, "platform.handheld.gait_hz", h.gait_hz)?;
+        within(
+            loc,
+            "platform.handheld.gait_hz",
+            h.gait_hz,
+            0.0,
+            MAX_GAIT_HZ,
+            " Hz",
+        )?;
         non_negative(loc, "platform.handheld.bounce_cm", h.bounce_cm)?;
         positive(loc, "platform.handheld.stick_m", h.stick_m)?;
         non_negative(loc, "platform.handheld.swing_deg", h.swing_deg)?;
@@ -397,6 +463,14 @@ pub(crate) fn validate(
             return Err(inv(loc, "platform.handheld.swing_deg", "must be <= 45 deg"));
         }
         positive(loc, "platform.handheld.swing_hz", h.swing_hz)?;
+        within(
+            loc,
+            "platform.handheld.swing_hz",
+            h.swing_hz,
+            0.0,
+            MAX_BODY_HZ,
+            " Hz",
+        )?;
     }
     for (i, r) in spec.reflectors.iter().enumerate() {
         reflector(loc, &format!("reflectors[{i}]"), r)?;
@@ -434,6 +508,20 @@ pub(crate) fn validate(
             _ => "signal".to_string(),
         };
         return Err(loc.at(&path, SceneErrorKind::Invalid(e.to_string())));
+    }
+    // What the cfg asks of the receiver chain (rxGain, txOutPower) is checked here too, so a
+    // cfg the synthesiser cannot model is refused at load, naming the cfg, not at frame 0.
+    if let Err(e) = egoradar_signal::ReceiverChain::new(cfg, &signal) {
+        return Err(loc.at(
+            "radar_cfg",
+            SceneErrorKind::BadCfg {
+                path: spec.radar_cfg.clone(),
+                reason: match e {
+                    egoradar_signal::SignalError::UnsupportedConfig(m) => m,
+                    other => other.to_string(),
+                },
+            },
+        ));
     }
     crate::limits::check(spec, cfg, real, loc, &crate::limits::limits())
 }
@@ -564,6 +652,7 @@ fn reflector(loc: &Locator<'_>, p: &str, r: &ReflectorSpec) -> R {
     }
     if let Some(e) = r.edge_m {
         positive(loc, &format!("{p}.edge_m"), e)?;
+        within(loc, &format!("{p}.edge_m"), e, 0.0, MAX_CORNER_EDGE_M, " m")?;
     }
     if let Some(s) = &r.size_m {
         let n = if r.kind == K::Floor { 2 } else { 3 };
@@ -668,6 +757,7 @@ fn mover(loc: &Locator<'_>, p: &str, m: &MoverSpec, vmax: f64) -> R {
     }
     if let Some(g) = m.gait_hz {
         positive(loc, &format!("{p}.gait_hz"), g)?;
+        within(loc, &format!("{p}.gait_hz"), g, 0.0, MAX_GAIT_HZ, " Hz")?;
     }
     if let Some(h) = m.height_m
         && !(0.5..=2.5).contains(&h)

@@ -40,6 +40,26 @@ pub enum SignalError {
         /// Why it is rejected ("is not finite", "must be > 0").
         reason: &'static str,
     },
+    /// A synthesised sample is not finite: the settings or the echoes overflowed the radar
+    /// equation or the receiver chain. Nothing of the frame is usable, so it is an error
+    /// rather than a word the ADC would clamp.
+    #[error(
+        "frame {frame}, loop {loop_index}, chirp {chirp}, RX slot {rx_slot}, sample {sample}: the synthesised sample is not finite ({value}); the [signal] settings or the scene's reflectors overflow the radar equation"
+    )]
+    NonFiniteSample {
+        /// Frame index.
+        frame: u64,
+        /// Loop within the frame.
+        loop_index: usize,
+        /// Chirp within the loop.
+        chirp: usize,
+        /// RX slot (`.bin` order).
+        rx_slot: usize,
+        /// Sample within the chirp.
+        sample: usize,
+        /// The value, formatted.
+        value: String,
+    },
     /// The caller's output frame has a different shape than the configuration.
     #[error("output frame shape {found:?} does not match the configuration's {expected:?}")]
     ShapeMismatch {

@@ -34,6 +34,7 @@ pub struct SignalSettings {
     /// frequency, flat below the first point, falling at −20 dB/decade beyond the last.
     /// Default: an assumed PLL shape (in-band plateau ≈ −85…−89 dBc/Hz, loop corner ≈ 300 kHz)
     /// anchored at the IWR1843 data sheet's −93 dBc/Hz at 1 MHz (77–81 GHz).
+    #[serde(deserialize_with = "egoradar_radar::exact_array::vec_of_arrays")]
     pub phase_noise_psd: Vec<[f64; 2]>,
     /// DC offset added to I at the ADC input (ADC counts). Default 0.
     pub dc_offset_i_counts: f64,
@@ -152,9 +153,19 @@ pub struct Coupling {
 fn invalid(field: &'static str, value: f64, reason: &'static str) -> Result<(), SignalError> {
     Err(SignalError::InvalidSetting {
         field,
-        value: format!("{value}"),
+        value: compact(value),
         reason,
     })
+}
+
+/// A number as a reader wants it in an error: plain, or in exponent form when it is huge or
+/// tiny (`1e300`, not three hundred digits).
+fn compact(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() >= 1e6 || v.abs() < 1e-3) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 impl RadarImpairments {
@@ -273,8 +284,43 @@ impl SignalSettings {
                 return bad(field, v, "must be finite");
             }
         }
-        if self.noise_figure_db < 0.0 {
-            return bad("noise_figure_db", self.noise_figure_db, "must be ≥ 0 dB");
+        // Ranges wide around any single-chip radar (the IWR1843: NF 14–15 dB, 12 dBm per TX,
+        // ≈ 10 dBi patches); outside them the radar equation and the receiver chain leave
+        // the 16-bit ADC all noise, all clipped or all zero (or overflow).
+        for (field, v, lo, hi, reason) in [
+            // Noise figures far above a receiver's are how the SNR sweeps reach low SNR.
+            (
+                "noise_figure_db",
+                self.noise_figure_db,
+                0.0,
+                200.0,
+                "must be in [0, 200] dB",
+            ),
+            (
+                "tx_power_dbm",
+                self.tx_power_dbm,
+                -30.0,
+                30.0,
+                "must be in [−30, +30] dBm (the IWR1843 transmits 12 dBm)",
+            ),
+            (
+                "antenna_gain_dbi",
+                self.antenna_gain_dbi,
+                -20.0,
+                40.0,
+                "must be in [−20, +40] dBi (the IWR1843BOOST patches: 10.5 dBi)",
+            ),
+            (
+                "adc_full_scale_dbm",
+                self.adc_full_scale_dbm,
+                -60.0,
+                30.0,
+                "must be in [−60, +30] dBm",
+            ),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return bad(field, v, reason);
+            }
         }
         if self.iq_gain_imbalance_db.abs() > 6.0 {
             return bad(

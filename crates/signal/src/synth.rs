@@ -629,12 +629,22 @@ impl Synthesizer {
         for slot in 0..n_rx {
             let src = &scr.rows[slot * n_tot + t.n_pre..(slot + 1) * n_tot];
             let dst = &mut out[slot * n..(slot + 1) * n];
-            let (clipped, power, pk) = match (noise, self.settings.adc) {
+            let (clipped, power, pk, bad) = match (noise, self.settings.adc) {
                 (Some(w), true) => post.row::<true, true>(src, &w[2 * slot * n..], dst),
                 (Some(w), false) => post.row::<true, false>(src, &w[2 * slot * n..], dst),
                 (None, true) => post.row::<false, true>(src, &[], dst),
                 (None, false) => post.row::<false, false>(src, &[], dst),
             };
+            if let Some((j, i, q)) = bad {
+                return Err(SignalError::NonFiniteSample {
+                    frame,
+                    loop_index: l,
+                    chirp: c,
+                    rx_slot: slot,
+                    sample: j,
+                    value: format!("I {i}, Q {q}"),
+                });
+            }
             st.clipped += clipped;
             st.power_sum += power;
             peak2 = peak2.max(pk);
@@ -791,15 +801,17 @@ struct Post {
 }
 
 impl Post {
-    /// One RX row; returns (samples beyond full scale, Σ|s|², max |s|²).
+    /// One RX row; returns (samples beyond full scale, Σ|s|², max |s|², the first sample that
+    /// is not finite with its I and Q, if any).
     #[inline(always)]
     fn row<const NOISE: bool, const ADC: bool>(
         &self,
         src: &[Complex64],
         noise: &[f32],
         dst: &mut [Complex32],
-    ) -> (u64, f64, f64) {
+    ) -> (u64, f64, f64, Option<(usize, f64, f64)>) {
         let (mut clipped, mut power, mut peak2) = (0u64, 0.0f64, 0.0f64);
+        let mut non_finite = None;
         for (j, (o, v)) in dst.iter_mut().zip(src).enumerate() {
             let (mut i, mut q) = (v.re, v.im);
             if NOISE {
@@ -810,6 +822,9 @@ impl Post {
             let i2 = i + self.dc_i;
             let over = (i2 > self.hi) | (i2 < self.lo) | (q2 > self.hi) | (q2 < self.lo);
             clipped += over as u64;
+            if !(i2.is_finite() && q2.is_finite()) && non_finite.is_none() {
+                non_finite = Some((j, i2, q2));
+            }
             let (fi, fq) = if ADC {
                 (
                     fast::round_ne(i2).max(self.lo).min(self.hi),
@@ -823,7 +838,7 @@ impl Post {
             peak2 = peak2.max(p);
             *o = Complex32::new(fi as f32, fq as f32);
         }
-        (clipped, power, peak2)
+        (clipped, power, peak2, non_finite)
     }
 }
 

@@ -245,10 +245,17 @@ pub fn run(a: ConvertArgs) -> anyhow::Result<()> {
     f.sync_all()?;
     std::fs::write(staged.tmp.join("radar.cfg"), &cfg_text)?;
     let rep = frames.report().clone();
-    let mut notes: Vec<String> = Vec::new();
-    if rep.packets == 0 {
-        notes.push("no DCA1000 data packets in the input".into());
+    // Nothing to convert is bad input, not an empty capture: nothing is written.
+    if rep.packets == 0 || written_bytes == 0 {
+        let source = frames.source().stats_json();
+        return Err(bad_input(format!(
+            "{}: no DCA1000 data {} in the input (the reader saw: {})",
+            in_path.display(),
+            if rep.packets == 0 { "packets" } else { "bytes" },
+            serde_json::to_string(&source)?
+        )));
     }
+    let mut notes: Vec<String> = Vec::new();
     if let (Some(first), Some(origin)) = (rep.first_byte_count, rep.origin_byte)
         && origin > 0
     {

@@ -368,8 +368,18 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     };
     // (sum of |error|, frames with an estimate and truth, frames)
     let mut err: Vec<(f64, usize, usize)> = vec![(0.0, 0, 0); methods.len()];
+    // Frames that truth.csv has no row for (the MAE leaves them out; said at the end).
+    let mut untrue: Vec<u64> = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
     while let Some(frame) = frames.next_frame(&cfg) {
         let frame = frame?;
+        seen.insert(frame.index);
+        if truth
+            .as_ref()
+            .is_some_and(|t| !t.contains_key(&frame.index))
+        {
+            untrue.push(frame.index);
+        }
         if frames_read == 0 {
             writeln!(out_w, "{HEADER}").map_err(werr)?;
         }
@@ -442,7 +452,19 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     if let Some(rec) = recorder {
         rec.finish().context("--rerun: finishing the recording")?;
     }
-    if truth.is_some() {
+    if let Some(t) = &truth {
+        if let Some(first) = untrue.first() {
+            crate::note!(
+                "warning: truth.csv has no row for {} of the {frames_read} frames (first: frame {first}); the MAE leaves them out",
+                untrue.len()
+            );
+        }
+        let extra = t.keys().filter(|k| !seen.contains(k)).count();
+        if extra > 0 {
+            crate::note!(
+                "warning: truth.csv has {extra} rows for frames the capture does not hold"
+            );
+        }
         let mut text = String::new();
         for (m, (sum, n, total)) in methods.iter().zip(&err) {
             if *n > 0 {
@@ -450,6 +472,8 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
                     "MAE {m}: {:.6} m/s over {n}/{total} frames\n",
                     sum / *n as f64
                 ));
+            } else if untrue.len() == *total {
+                text.push_str(&format!("MAE {m}: no frame has truth\n"));
             } else {
                 text.push_str(&format!("MAE {m}: no estimate in {total} frames\n"));
             }

@@ -11,6 +11,11 @@ pub mod stress;
 pub mod sweep;
 pub mod view;
 
+/// Most worker threads `--jobs` takes: each thread holds a synthesiser's and a front end's
+/// scratch, and far more threads than cores only slow a run down (10,000 did not finish in a
+/// minute on two cores).
+pub const MAX_JOBS: u64 = 256;
+
 use egoradar_estimator::{CfarKind, FrontEndConfig};
 
 /// `--realism`: the realism profile every scene is built with, replacing each file's

@@ -37,8 +37,8 @@ pub struct SweepArgs {
     /// Seed overriding the template's.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    /// Worker threads, 1–256 (default: all cores).
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=crate::cmd::MAX_JOBS))]
     pub jobs: Option<usize>,
     /// Output folder.
     #[arg(long, default_value = "egoradar-sweep")]
