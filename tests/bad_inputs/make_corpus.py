@@ -221,7 +221,9 @@ case("sweep_point_past_vmax", ["sweep", "scene/good.toml", "--speed", "0.1,5.0",
 case("sweep_too_many_points", ["sweep", "scene/good.toml", "--speed", "0.1:0.2:lin100000000", "--out", "out"], ["--speed", "at most 10000"])
 case("cli_jobs_10000", ["bench", "suite_zero", "--jobs", "10000", "--out", "out"], ["--jobs", "10000"])
 w("not_a_dir", "a file\n")
-case("bench_rerun_under_a_file", ["bench", "suite_zero", "--rerun", "not_a_dir/r", "--out", "out"], ["--rerun", "not_a_dir/r"])
+os.makedirs(os.path.join(ROOT, "suite_good"), exist_ok=True)
+w("suite_good/good.toml", GOOD)
+case("bench_rerun_under_a_file", ["bench", "suite_good", "--frames", "1", "--rerun", "not_a_dir/r", "--out", "out"], ["--rerun", "not_a_dir/r"])
 
 # ---------------------------------------------------------------- .bin (`estimate`)
 TINY = """sensorStop

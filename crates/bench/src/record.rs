@@ -297,13 +297,10 @@ impl RunRecorder {
         let stage = path.with_file_name(crate::staging::staging_name(&name));
         let (rec, reg) =
             crate::cleanup::staged_file(&stage, || Recorder::create(&stage, "egoradar")).map_err(
-                |e| match e {
-                    // Name the file the user asked for, not its staging name.
-                    VizError::Create { source, .. } => VizError::Create {
-                        path: path.to_path_buf(),
-                        source,
-                    },
-                    other => other,
+                |e| {
+                    // The recorder may have made the file before it failed.
+                    let _ = std::fs::remove_file(&stage);
+                    named(e, path)
                 },
             )?;
         let mut r = RunRecorder {
@@ -405,16 +402,34 @@ impl RunRecorder {
                 path: self.target.clone(),
             });
         };
-        let moved = rec.finish().and_then(|()| {
-            std::fs::rename(&self.stage, &self.target).map_err(|e| VizError::NotWritten {
-                path: self.target.clone(),
-                reason: format!("moving {} into place: {e}", self.stage.display()),
-            })
-        });
+        let moved = rec
+            .finish()
+            .map_err(|e| named(e, &self.target))
+            .and_then(|()| {
+                std::fs::rename(&self.stage, &self.target).map_err(|e| VizError::NotWritten {
+                    path: self.target.clone(),
+                    reason: format!("moving {} into place: {e}", self.stage.display()),
+                })
+            });
         if moved.is_err() {
             let _ = std::fs::remove_file(&self.stage);
         }
         moved
+    }
+}
+
+/// `e` naming the file the user asked for, `target`, not its staging name.
+fn named(e: VizError, target: &Path) -> VizError {
+    match e {
+        VizError::Create { source, .. } => VizError::Create {
+            path: target.to_path_buf(),
+            source,
+        },
+        VizError::NotWritten { reason, .. } => VizError::NotWritten {
+            path: target.to_path_buf(),
+            reason,
+        },
+        other => other,
     }
 }
 

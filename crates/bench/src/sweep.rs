@@ -82,8 +82,8 @@ pub enum SweepError {
 /// Most values one sweep parameter takes (each is a scene run of `--frames` frames).
 pub(crate) const MAX_SWEEP_POINTS: usize = 10_000;
 
-/// Parse `start:stop:logN`, `start:stop:linN` or a comma list `a,b,c` (at most
-/// [`MAX_SWEEP_POINTS`] values).
+/// Parse `start:stop:logN`, `start:stop:linN` or a comma list `a,b,c` (at most 10,000
+/// values).
 pub fn parse_values(flag: &str, s: &str) -> Result<Vec<f64>, SweepError> {
     let err = |msg: String| SweepError::Spec {
         param: flag.to_string(),
@@ -308,9 +308,11 @@ pub fn run_sweep(
             realism: template.realism,
         })
         .collect();
-    // Every point's scene validation (schema, ranges, limits, the platform's speed against
-    // v_max) before anything runs: a bad point is bad input, not a row of the outputs.
-    entries
+    // Every point's scene file validation (schema, ranges, limits, the platform's and movers'
+    // speeds against v_max) before anything runs: a bad point is bad input, not a row of the
+    // outputs. The first bad point in the order given is reported, whatever the threads. (A
+    // built world's checks — a direct path past v_max — still fail per point, in the outputs.)
+    let loaded: Vec<Result<(), SweepError>> = entries
         .par_iter()
         .map(|e| match crate::run::load(e) {
             Ok(_) => Ok(()),
@@ -318,12 +320,16 @@ pub fn run_sweep(
                 path: path.clone(),
                 point: e.name.clone(),
                 msg: match &f.cause {
-                    crate::run::FailureCause::Load(s) => format!("{}: {}", s.field, s.kind),
+                    crate::run::FailureCause::Load(s) if !s.field.is_empty() => {
+                        format!("{}: {}", s.field, s.kind)
+                    }
+                    crate::run::FailureCause::Load(s) => s.kind.to_string(),
                     other => other.to_string(),
                 },
             }),
         })
-        .collect::<Result<Vec<()>, _>>()?;
+        .collect();
+    loaded.into_iter().collect::<Result<Vec<()>, _>>()?;
     Ok(points
         .par_iter()
         .zip(entries)

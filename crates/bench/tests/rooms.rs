@@ -11,14 +11,8 @@ use egoradar_bench::{RunOptions, folder_suite, load_scene, run_scene};
 use egoradar_estimator::METHOD_NAMES;
 use std::path::Path;
 
-const RADAR_ONLY: [&str; 6] = [
-    "doppler-argmax",
-    "doppler-interp",
-    "doppler-lsq",
-    "kellner",
-    "radartrack",
-    "phase-track",
-];
+/// The methods that use the IMU; every other one is radar-only.
+const FUSES_THE_IMU: [&str; 2] = ["imu", "radar-inertial"];
 
 #[test]
 fn no_method_returns_garbage_in_the_rooms() {
@@ -72,7 +66,7 @@ fn no_method_returns_garbage_in_the_rooms() {
                         );
                     }
                 }
-                if RADAR_ONLY.contains(&m)
+                if !FUSES_THE_IMU.contains(&m)
                     && !errs.is_empty()
                     && best
                         .is_none_or(|(b, _, k, _)| errs.len() > k || (errs.len() == k && mae < b))

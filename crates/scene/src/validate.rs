@@ -82,11 +82,21 @@ fn inv(loc: &Locator<'_>, path: &str, msg: impl Into<String>) -> SceneError {
     loc.at(path, SceneErrorKind::Invalid(msg.into()))
 }
 
+/// A value in an error: plain, or in exponent form when huge or tiny (`1e300`, not three
+/// hundred digits).
+fn num(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() >= 1e6 || v.abs() < 1e-3) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 fn positive(loc: &Locator<'_>, path: &str, v: f64) -> R {
     if v > 0.0 {
         Ok(())
     } else {
-        Err(inv(loc, path, format!("must be > 0, got {v}")))
+        Err(inv(loc, path, format!("must be > 0, got {}", num(v))))
     }
 }
 
@@ -94,7 +104,7 @@ fn non_negative(loc: &Locator<'_>, path: &str, v: f64) -> R {
     if v >= 0.0 {
         Ok(())
     } else {
-        Err(inv(loc, path, format!("must be >= 0, got {v}")))
+        Err(inv(loc, path, format!("must be >= 0, got {}", num(v))))
     }
 }
 
@@ -185,7 +195,7 @@ fn within(loc: &Locator<'_>, path: &str, v: f64, lo: f64, hi: f64, unit: &str) -
         Err(inv(
             loc,
             path,
-            format!("must be in [{lo}, {hi}]{unit}, got {v}"),
+            format!("must be in [{lo}, {hi}]{unit}, got {}", num(v)),
         ))
     }
 }

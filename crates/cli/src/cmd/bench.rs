@@ -66,7 +66,7 @@ pub struct RunArgs {
     /// Methods, comma-separated, or `all`.
     #[arg(long, default_value = "all")]
     pub methods: String,
-    /// Worker threads, 1–256 (default: all cores).
+    /// Worker threads, 1–1024 (default: all cores).
     #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=crate::cmd::MAX_JOBS))]
     pub jobs: Option<usize>,
     /// Seed overriding every scene's own.
@@ -247,12 +247,6 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         e.realism = r.realism.map(|p| p.profile());
     }
     let shard_spec = r.shard.as_deref().map(parse_shard).transpose()?;
-    // The recordings folder is made (or found) before anything runs: a path that cannot be a
-    // folder is bad input, not a failure of every scene in the report.
-    if let Some(d) = &r.rerun {
-        std::fs::create_dir_all(d)
-            .map_err(|e| bad_input(format!("--rerun: {}: {e}", d.display())))?;
-    }
     if let Some(0) = r.frames {
         return Err(bad_input("--frames: must be at least 1"));
     }
@@ -323,6 +317,13 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     for e in &entries {
         let s = egoradar_bench::load_scene(e).map_err(|f| f.cause)?;
         planned.push(egoradar_bench::planned_frames(&s, r.frames));
+    }
+    // The recordings folder is made (or found) after every other input was checked and before
+    // anything runs: a path that cannot be a folder is bad input, not a failure of every scene
+    // in the report.
+    if let Some(d) = &r.rerun {
+        std::fs::create_dir_all(d)
+            .map_err(|e| bad_input(format!("--rerun: {}: {e}", d.display())))?;
     }
     let per_frame = n_methods + u64::from(!ext.externals.is_empty());
     let total: u64 = planned.iter().map(|f| f * per_frame).sum();

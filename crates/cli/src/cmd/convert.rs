@@ -170,8 +170,15 @@ pub fn open_frames(
     cfg: &RadarConfig,
     reorder_window: u64,
 ) -> anyhow::Result<PacketFrames> {
-    let src = PacketSource::open(input)
-        .map_err(|e| bad_input(format!("{}: {e}", input.path().display())))?;
+    let src = PacketSource::open(input).map_err(|e| {
+        // Some of the reader's errors name the file already.
+        let (p, m) = (input.path().display().to_string(), e.to_string());
+        bad_input(if m.starts_with(&p) {
+            m
+        } else {
+            format!("{p}: {m}")
+        })
+    })?;
     let opts = ReassemblyOptions {
         reorder_window_frames: reorder_window,
         ..ReassemblyOptions::default()

@@ -297,8 +297,9 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
         .collect();
     let mut pipeline = FramePipeline::new(&cfg, a.cfar.front_end(), ests)
         .map_err(|e| bad_input(format!("{}: {e}", cfg_path.display())))?;
-    // Created after every input has been checked: bad input up front leaves no recording. From
-    // here on every exit path (errors included) drops or finishes it, which writes the footer.
+    // Created after every input has been checked: bad input up front leaves no recording. It is
+    // written under a staging name: finished, it is moved into place; dropped on an error path,
+    // it is removed.
     let mut recorder = match &a.rerun {
         Some(p) => {
             if p.extension().is_none_or(|e| e != "rrd") {
@@ -436,9 +437,16 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
         }
     }
     if frames_read == 0 {
+        // A .bin's size says why (shorter than one frame); a packet log's would not.
+        let size = match &packet_input {
+            None => std::fs::metadata(&bin).map(|m| m.len()).ok(),
+            Some(_) => None,
+        };
         return Err(bad_input(format!(
-            "{}: byte offset 0: no frame to estimate",
-            bin.display()
+            "{}: byte offset 0: no frame to estimate ({} bytes per frame{})",
+            bin.display(),
+            cfg.bytes_per_frame(),
+            size.map_or(String::new(), |s| format!(", the file holds {s}"))
         )));
     }
     out_w.flush().map_err(werr)?;
@@ -446,11 +454,12 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     if let Some(w) = frames.cut_short() {
         eprintln!("warning: {w}");
     }
-    if let Some((st, _)) = partial {
-        st.commit()?;
-    }
+    // The recording first: if it cannot be finished, the staged CSV is dropped too.
     if let Some(rec) = recorder {
         rec.finish().context("--rerun: finishing the recording")?;
+    }
+    if let Some((st, _)) = partial {
+        st.commit()?;
     }
     if let Some(t) = &truth {
         if let Some(first) = untrue.first() {
@@ -475,7 +484,10 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
             } else if untrue.len() == *total {
                 text.push_str(&format!("MAE {m}: no frame has truth\n"));
             } else {
-                text.push_str(&format!("MAE {m}: no estimate in {total} frames\n"));
+                text.push_str(&format!(
+                    "MAE {m}: no estimate on the {} frames with truth\n",
+                    total - untrue.len()
+                ));
             }
         }
         if a.out.is_some() {

@@ -13,8 +13,8 @@ pub mod view;
 
 /// Most worker threads `--jobs` takes: each thread holds a synthesiser's and a front end's
 /// scratch, and far more threads than cores only slow a run down (10,000 did not finish in a
-/// minute on two cores).
-pub const MAX_JOBS: u64 = 256;
+/// minute on two cores); 1024 is above any one node's cores.
+pub const MAX_JOBS: u64 = 1024;
 
 use egoradar_estimator::{CfarKind, FrontEndConfig};
 

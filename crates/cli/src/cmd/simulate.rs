@@ -69,11 +69,13 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     })
     .with_context(|| format!("simulate {}", a.scene.display()))?;
     bar.finish_and_clear();
+    if let Some(e) = record_error {
+        // Dropped unfinished: the staged recording is removed (the capture is complete).
+        drop(recording);
+        anyhow::bail!("recording: {e}");
+    }
     if let Some((rec, _)) = recording {
         rec.finish()?;
-    }
-    if let Some(e) = record_error {
-        anyhow::bail!("recording: {e}");
     }
     crate::note!(
         "wrote {} frames to {} ({} B/frame, {} clipped samples, strongest echo SNR {} per sample)",

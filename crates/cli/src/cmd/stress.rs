@@ -54,7 +54,7 @@ pub struct StressArgs {
     /// Seconds an external may run on one probe.
     #[arg(long, value_name = "SECS", default_value_t = EXTERNAL_DEFAULT_TIMEOUT_S)]
     pub external_timeout: f64,
-    /// Worker threads, 1–256 (default: all cores).
+    /// Worker threads, 1–1024 (default: all cores).
     #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=crate::cmd::MAX_JOBS))]
     pub jobs: Option<usize>,
     /// The front end's CFAR detector.

@@ -37,7 +37,7 @@ pub struct SweepArgs {
     /// Seed overriding the template's.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Worker threads, 1–256 (default: all cores).
+    /// Worker threads, 1–1024 (default: all cores).
     #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=crate::cmd::MAX_JOBS))]
     pub jobs: Option<usize>,
     /// Output folder.
@@ -80,8 +80,9 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     // The template's strongest per-sample SNR at frame 0, for the SNR sweep.
     let seed = a.seed.unwrap_or(scene.spec.seed);
     let world = scene.build_with_seed(seed)?;
-    // The one scene validation on the template (`scene check`'s); each point is checked again
-    // when it runs, and a point that fails it is reported in the outputs.
+    // The one scene validation on the template (`scene check`'s). Each point's scene file is
+    // validated before any runs (a bad one is bad input: exit 2, nothing written); its built
+    // world is checked when it runs, and a point that fails that is reported in the outputs.
     scene.check_world(&world)?;
     let snr = snr_base(&scene, seed, &a.template.display().to_string())?;
     if points.iter().any(|p| p.0 == SweepParam::SnrDb) && !snr.strongest_snr_db.is_finite() {
