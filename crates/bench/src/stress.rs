@@ -30,7 +30,7 @@ use crate::external::{ExternalOptions, run_scene_with_externals};
 use crate::metrics::stats;
 use crate::results::ResultRow;
 use crate::run::{Progress, RunOptions};
-use crate::suite::{Origin, SuiteEntry};
+use crate::suite::SuiteEntry;
 use crate::sweep::{SnrBase, SweepParam, apply};
 use serde::Serialize;
 
@@ -549,15 +549,7 @@ pub fn probe_entry(
             msg: e.to_string(),
         }
     })?;
-    Ok(SuiteEntry {
-        name: format!("{}={value}", param.name()),
-        text,
-        origin: match &template.origin {
-            Origin::File(p) => Origin::File(p.clone()),
-            Origin::Embedded => Origin::Embedded,
-        },
-        realism: template.realism,
-    })
+    Ok(crate::sweep::point_entry(template, param, value, text))
 }
 
 /// Run `method` (built-in, or one of `ext`) on the probe scene for `frames` frames.

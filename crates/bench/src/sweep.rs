@@ -298,15 +298,7 @@ pub fn run_sweep(
     let entries: Vec<SuiteEntry> = points
         .iter()
         .zip(texts)
-        .map(|(&(param, value), text)| SuiteEntry {
-            name: format!("{}={value}", param.name()),
-            text,
-            origin: match &template.origin {
-                Origin::File(p) => Origin::File(p.clone()),
-                Origin::Embedded => Origin::Embedded,
-            },
-            realism: template.realism,
-        })
+        .map(|(&(param, value), text)| point_entry(template, param, value, text))
         .collect();
     // Every point's scene file validation (schema, ranges, limits, the platform's and movers'
     // speeds against v_max) before anything runs: a bad point is bad input, not a row of the
@@ -339,6 +331,25 @@ pub fn run_sweep(
             rows: run_scene(&entry, opts, on_event).map(|r| r.rows),
         })
         .collect())
+}
+
+/// The scene of one point, `param=value`, from the template's text with the value set
+/// (`text`, from [`apply`]): same origin (its cfg resolves the same way) and realism.
+pub(crate) fn point_entry(
+    template: &SuiteEntry,
+    param: SweepParam,
+    value: f64,
+    text: String,
+) -> SuiteEntry {
+    SuiteEntry {
+        name: format!("{}={value}", param.name()),
+        text,
+        origin: match &template.origin {
+            Origin::File(p) => Origin::File(p.clone()),
+            Origin::Embedded => Origin::Embedded,
+        },
+        realism: template.realism,
+    }
 }
 
 /// `sweep_<param>.csv`: one row per value × method with MAE, RMSE, mean CRB and coverage.
