@@ -208,6 +208,8 @@ PERSON_FAST = GOOD + '[[movers]]\nkind = "person"\nwaypoints_m = [[0.0, 3.0], [1
 scene_case("gait_1e9", PERSON_FAST, [lc(PERSON_FAST, "gait_hz"), "movers[0].gait_hz", "[0, 5]"])
 t = GOOD.replace(PLAT, PLAT + "[platform.ugv]\nsuspension_mm = 1e6\n")
 scene_case("suspension_huge", t, [lc(t, "suspension_mm"), "platform.ugv.suspension_mm", "[0, 50]"])
+UAV_FAST = HEAD + '[platform]\nkind = "uav"\nstart_m = [0.0, 0.0, 1.0]\nheading_deg = 90.0\nspeed_m_s = 0.2\n[platform.uav]\nvibration_um = 1000.0\nvibration_hz = 2000.0\n' + CORNER
+scene_case("uav_vibration_past_vmax", UAV_FAST, [lc(UAV_FAST, "vibration_um"), "platform.uav.vibration_um", "2π·f·A"])
 t = GOOD + "[signal]\ntx_power_dbm = 1e5\n"
 scene_case("tx_power_1e5", t, [lc(t, "tx_power_dbm"), "signal.tx_power_dbm", "1e5"])
 t = GOOD + "[signal]\nadc_full_scale_dbm = -1e300\n"

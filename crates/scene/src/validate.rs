@@ -92,6 +92,26 @@ fn num(v: f64) -> String {
     }
 }
 
+/// A sinusoidal motion of `amplitude_m` (m) at `hz` moves at up to `2π·f·A` (m/s): past the
+/// radar's v_max it would alias, so it is refused under the amplitude's own key (the world's
+/// v_max check would blame the platform's speed). A necessary bound: the motions' sum is
+/// checked on the built world.
+fn oscillation(loc: &Locator<'_>, path: &str, amplitude_m: f64, hz: f64, vmax: f64) -> R {
+    let peak = 2.0 * std::f64::consts::PI * hz * amplitude_m;
+    if peak > vmax {
+        return Err(inv(
+            loc,
+            path,
+            format!(
+                "{} m at {} Hz moves at up to {peak:.3} m/s (2π·f·A), past the radar's max velocity {vmax:.4} m/s",
+                num(amplitude_m),
+                num(hz)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 fn positive(loc: &Locator<'_>, path: &str, v: f64) -> R {
     if v > 0.0 {
         Ok(())
@@ -481,6 +501,48 @@ pub(crate) fn validate(
             MAX_BODY_HZ,
             " Hz",
         )?;
+        within(
+            loc,
+            "platform.handheld.bounce_cm",
+            h.bounce_cm,
+            0.0,
+            50.0,
+            " cm",
+        )?;
+        within(loc, "platform.handheld.stick_m", h.stick_m, 0.0, 5.0, " m")?;
+        oscillation(
+            loc,
+            "platform.handheld.bounce_cm",
+            h.bounce_cm * 1e-2,
+            h.gait_hz,
+            vmax,
+        )?;
+        oscillation(
+            loc,
+            "platform.handheld.swing_deg",
+            h.stick_m * h.swing_deg.to_radians(),
+            h.swing_hz,
+            vmax,
+        )?;
+    }
+    if let Some(u) = &pl.uav {
+        within(loc, "platform.uav.bob_cm", u.bob_cm, 0.0, 100.0, " cm")?;
+        within(
+            loc,
+            "platform.uav.gust_m_s2",
+            u.gust_m_s2,
+            0.0,
+            50.0,
+            " m/s²",
+        )?;
+        oscillation(
+            loc,
+            "platform.uav.vibration_um",
+            u.vibration_um * 1e-6,
+            u.vibration_hz,
+            vmax,
+        )?;
+        oscillation(loc, "platform.uav.bob_cm", u.bob_cm * 1e-2, u.bob_hz, vmax)?;
     }
     for (i, r) in spec.reflectors.iter().enumerate() {
         reflector(loc, &format!("reflectors[{i}]"), r)?;
