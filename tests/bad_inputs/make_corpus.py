@@ -199,9 +199,9 @@ case("view_headon_past_vmax", ["view", "scene/headon_past_vmax.toml", "--out", "
 case("view_zero_frames", ["view", "scene/zero_frames.toml", "--out", "out.rrd"], ["scene/zero_frames.toml", "0 frames"])
 # Found by a fuzzing helper session (stop 17).
 t = GOOD.replace("speed_m_s = 0.3", "speed_profile = [[0.0, 0.1, 7.0]]")
-scene_case("knot_three_numbers", t, [lc(t, "speed_profile"), "platform.speed_profile", "exactly 2 numbers"])
+scene_case("knot_three_numbers", t, [lc(t, "speed_profile"), "platform.speed_profile", "element [0]", "exactly 2 numbers"])
 MOVER3 = GOOD + '[[movers]]\nkind = "car"\nwaypoints_m = [[0.0, 3.0, 5.0], [1.0, 3.0, 7.0]]\nspeed_m_s = 0.3\n'
-scene_case("waypoint_three_numbers", MOVER3, [lc(MOVER3, "waypoints_m"), "movers[0].waypoints_m", "exactly 2 numbers"])
+scene_case("waypoint_three_numbers", MOVER3, [lc(MOVER3, "waypoints_m"), "movers[0].waypoints_m", "element [0]", "exactly 2 numbers"])
 t = GOOD.replace("seed = 1\n", "seed = 1\nseed = 2\n")
 scene_case("duplicate_key", t, [":4:", "seed", "duplicate key"])
 PERSON_FAST = GOOD + '[[movers]]\nkind = "person"\nwaypoints_m = [[0.0, 3.0], [1.0, 3.0]]\nspeed_m_s = 0.3\ngait_hz = 1e9\n'

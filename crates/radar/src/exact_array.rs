@@ -31,13 +31,24 @@ pub fn option_array<'de, D: Deserializer<'de>, const N: usize>(
     Option::<Vec<f64>>::deserialize(d)?.map(exact).transpose()
 }
 
+/// Element `i` of a list of arrays, exactly N numbers (the error names the element).
+fn element<E: Error, const N: usize>((i, v): (usize, Vec<f64>)) -> Result<[f64; N], E> {
+    let n = v.len();
+    v.try_into().map_err(|_| {
+        E::custom(format_args!(
+            "element [{i}]: invalid length {n}, expected exactly {N} numbers"
+        ))
+    })
+}
+
 /// `Vec<[f64; N]>`, each element exactly N numbers.
 pub fn vec_of_arrays<'de, D: Deserializer<'de>, const N: usize>(
     d: D,
 ) -> Result<Vec<[f64; N]>, D::Error> {
     Vec::<Vec<f64>>::deserialize(d)?
         .into_iter()
-        .map(exact)
+        .enumerate()
+        .map(element)
         .collect()
 }
 
@@ -46,7 +57,7 @@ pub fn option_vec_of_arrays<'de, D: Deserializer<'de>, const N: usize>(
     d: D,
 ) -> Result<Option<Vec<[f64; N]>>, D::Error> {
     Option::<Vec<Vec<f64>>>::deserialize(d)?
-        .map(|v| v.into_iter().map(exact).collect())
+        .map(|v| v.into_iter().enumerate().map(element).collect())
         .transpose()
 }
 
@@ -80,5 +91,10 @@ mod tests {
                 "{bad}: {e}"
             );
         }
+        // A list names the element.
+        let e = serde_json::from_str::<T>(r#"{"a": [1, 2], "c": [[0, 1], [2, 3, 4]]}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("element [1]"), "{e}");
     }
 }
