@@ -12,6 +12,7 @@ pub mod exact_array;
 mod frame;
 mod geometry;
 mod imu;
+mod number;
 mod offset_binary;
 mod packet;
 mod pcap;
@@ -33,6 +34,7 @@ pub use geometry::{
 };
 pub use imu::{IMU_CSV_HEADER, ImuCsvError, ImuSample, read_imu_csv, write_imu_csv};
 pub use num_complex::Complex32;
+pub use number::compact_number;
 pub use offset_binary::{OffsetBinaryCheck, offset_binary_to_twos_complement};
 pub use packet::{
     DEFAULT_PAYLOAD_BYTES, MAX_PAYLOAD_BYTES, Packet, PacketError, RAW0_HEADER_BYTES, Raw0Reader,

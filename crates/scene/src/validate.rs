@@ -9,7 +9,7 @@ use crate::realism::Realism;
 use crate::spec::{
     MoverSpec, PathSegmentSpec, PlatformKind, ReflectorKind, ReflectorSpec, SceneSpec,
 };
-use egoradar_radar::RadarConfig;
+use egoradar_radar::{RadarConfig, compact_number as num};
 
 type R = Result<(), SceneError>;
 
@@ -80,16 +80,6 @@ fn rcs_dbsm(loc: &Locator<'_>, path: &str, v: Option<f64>) -> R {
 
 fn inv(loc: &Locator<'_>, path: &str, msg: impl Into<String>) -> SceneError {
     loc.at(path, SceneErrorKind::Invalid(msg.into()))
-}
-
-/// A value in an error: plain, or in exponent form when huge or tiny (`1e300`, not three
-/// hundred digits).
-fn num(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && (v.abs() >= 1e6 || v.abs() < 1e-3) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
 }
 
 /// A sinusoidal motion of `amplitude_m` (m) at `hz` moves at up to `2π·f·A` (m/s): past the
@@ -468,6 +458,23 @@ pub(crate) fn validate(
             return Err(inv(loc, "platform.uav.wobble_deg", "must be <= 20 deg"));
         }
         non_negative(loc, "platform.uav.gust_m_s2", u.gust_m_s2)?;
+        within(loc, "platform.uav.bob_cm", u.bob_cm, 0.0, 100.0, " cm")?;
+        within(
+            loc,
+            "platform.uav.gust_m_s2",
+            u.gust_m_s2,
+            0.0,
+            50.0,
+            " m/s²",
+        )?;
+        oscillation(
+            loc,
+            "platform.uav.vibration_um",
+            u.vibration_um * 1e-6,
+            u.vibration_hz,
+            vmax,
+        )?;
+        oscillation(loc, "platform.uav.bob_cm", u.bob_cm * 1e-2, u.bob_hz, vmax)?;
     }
     if pl.kind == PlatformKind::Uav && pl.start_m[2] < 0.3 {
         return Err(inv(
@@ -524,25 +531,6 @@ pub(crate) fn validate(
             h.swing_hz,
             vmax,
         )?;
-    }
-    if let Some(u) = &pl.uav {
-        within(loc, "platform.uav.bob_cm", u.bob_cm, 0.0, 100.0, " cm")?;
-        within(
-            loc,
-            "platform.uav.gust_m_s2",
-            u.gust_m_s2,
-            0.0,
-            50.0,
-            " m/s²",
-        )?;
-        oscillation(
-            loc,
-            "platform.uav.vibration_um",
-            u.vibration_um * 1e-6,
-            u.vibration_hz,
-            vmax,
-        )?;
-        oscillation(loc, "platform.uav.bob_cm", u.bob_cm * 1e-2, u.bob_hz, vmax)?;
     }
     for (i, r) in spec.reflectors.iter().enumerate() {
         reflector(loc, &format!("reflectors[{i}]"), r)?;

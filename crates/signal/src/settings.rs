@@ -153,19 +153,9 @@ pub struct Coupling {
 fn invalid(field: &'static str, value: f64, reason: &'static str) -> Result<(), SignalError> {
     Err(SignalError::InvalidSetting {
         field,
-        value: compact(value),
+        value: egoradar_radar::compact_number(value),
         reason,
     })
-}
-
-/// A number as a reader wants it in an error: plain, or in exponent form when it is huge or
-/// tiny (`1e300`, not three hundred digits).
-fn compact(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && (v.abs() >= 1e6 || v.abs() < 1e-3) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
 }
 
 impl RadarImpairments {
