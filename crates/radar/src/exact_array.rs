@@ -33,12 +33,7 @@ pub fn option_array<'de, D: Deserializer<'de>, const N: usize>(
 
 /// Element `i` of a list of arrays, exactly N numbers (the error names the element).
 fn element<E: Error, const N: usize>((i, v): (usize, Vec<f64>)) -> Result<[f64; N], E> {
-    let n = v.len();
-    v.try_into().map_err(|_| {
-        E::custom(format_args!(
-            "element [{i}]: invalid length {n}, expected exactly {N} numbers"
-        ))
-    })
+    exact(v).map_err(|e: E| E::custom(format_args!("element [{i}]: {e}")))
 }
 
 /// `Vec<[f64; N]>`, each element exactly N numbers.

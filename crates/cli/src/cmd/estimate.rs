@@ -369,18 +369,11 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     };
     // (sum of |error|, frames with an estimate and truth, frames)
     let mut err: Vec<(f64, usize, usize)> = vec![(0.0, 0, 0); methods.len()];
-    // Frames that truth.csv has no row for (the MAE leaves them out; said at the end).
-    let mut untrue: Vec<u64> = Vec::new();
+    // The frames read, against truth.csv's rows at the end.
     let mut seen = std::collections::BTreeSet::new();
     while let Some(frame) = frames.next_frame(&cfg) {
         let frame = frame?;
         seen.insert(frame.index);
-        if truth
-            .as_ref()
-            .is_some_and(|t| !t.contains_key(&frame.index))
-        {
-            untrue.push(frame.index);
-        }
         if frames_read == 0 {
             writeln!(out_w, "{HEADER}").map_err(werr)?;
         }
@@ -462,6 +455,12 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
         st.commit()?;
     }
     if let Some(t) = &truth {
+        // Frames truth.csv has no row for: the MAE leaves them out.
+        let untrue: Vec<u64> = seen
+            .iter()
+            .copied()
+            .filter(|f| !t.contains_key(f))
+            .collect();
         if let Some(first) = untrue.first() {
             crate::note!(
                 "warning: truth.csv has no row for {} of the {frames_read} frames (first: frame {first}); the MAE leaves them out",
