@@ -286,10 +286,19 @@ pub fn run_scene(
     opts: &RunOptions,
     on_event: &(dyn Fn(Progress) + Sync),
 ) -> Result<SceneRun, SceneFailure> {
-    let scene = load(entry)?;
+    run_loaded(entry, &load(entry)?, opts, on_event)
+}
+
+/// [`run_scene`] of a scene already loaded from `entry` ([`load`]).
+pub(crate) fn run_loaded(
+    entry: &SuiteEntry,
+    scene: &Scene,
+    opts: &RunOptions,
+    on_event: &(dyn Fn(Progress) + Sync),
+) -> Result<SceneRun, SceneFailure> {
     let seed = opts.seed.unwrap_or(scene.spec.seed);
-    let world = build_checked(entry, &scene, seed)?;
-    run_world(entry, &scene, &world, seed, opts, on_event)
+    let world = build_checked(entry, scene, seed)?;
+    run_world(entry, scene, &world, seed, opts, on_event)
 }
 
 /// Build a scene's world with `seed` and run the one scene validation on it

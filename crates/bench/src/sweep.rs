@@ -4,8 +4,9 @@
 
 use crate::metrics::stats;
 use crate::results::ResultRow;
-use crate::run::{Progress, RunOptions, SceneFailure, run_scene};
+use crate::run::{Progress, RunOptions, SceneFailure};
 use crate::suite::{Origin, SuiteEntry};
+use egoradar_scene::Scene;
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -302,12 +303,13 @@ pub fn run_sweep(
         .collect();
     // Every point's scene file validation (schema, ranges, limits, the platform's and movers'
     // speeds against v_max) before anything runs: a bad point is bad input, not a row of the
-    // outputs. The first bad point in the order given is reported, whatever the threads. (A
-    // built world's checks — a direct path past v_max — still fail per point, in the outputs.)
-    let loaded: Vec<Result<(), SweepError>> = entries
+    // outputs. The first bad point in the order given is reported, whatever the threads. Each
+    // point runs from the scene loaded here. (A built world's checks — a direct path past
+    // v_max — still fail per point, in the outputs.)
+    let loaded: Vec<Result<Scene, SweepError>> = entries
         .par_iter()
         .map(|e| match crate::run::load(e) {
-            Ok(_) => Ok(()),
+            Ok(s) => Ok(s),
             Err(f) => Err(SweepError::Point {
                 path: path.clone(),
                 point: e.name.clone(),
@@ -321,14 +323,15 @@ pub fn run_sweep(
             }),
         })
         .collect();
-    loaded.into_iter().collect::<Result<Vec<()>, _>>()?;
+    let scenes = loaded.into_iter().collect::<Result<Vec<Scene>, _>>()?;
     Ok(points
         .par_iter()
         .zip(entries)
-        .map(|(&(param, value), entry)| SweepPoint {
+        .zip(scenes)
+        .map(|((&(param, value), entry), scene)| SweepPoint {
             param,
             value,
-            rows: run_scene(&entry, opts, on_event).map(|r| r.rows),
+            rows: crate::run::run_loaded(&entry, &scene, opts, on_event).map(|r| r.rows),
         })
         .collect())
 }
