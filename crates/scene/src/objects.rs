@@ -180,10 +180,6 @@ impl Plane {
     pub(crate) fn mirror_point(&self, x: &Vector3<f64>) -> Vector3<f64> {
         x - self.normal * (2.0 * self.normal.dot(&(x - self.center_m)))
     }
-    /// Mirror a direction (the linear part).
-    pub(crate) fn mirror_vec(&self, x: &Vector3<f64>) -> Vector3<f64> {
-        x - self.normal * (2.0 * self.normal.dot(x))
-    }
     /// Signed distance of `x` from the plane (m).
     pub(crate) fn distance(&self, x: &Vector3<f64>) -> f64 {
         self.normal.dot(&(x - self.center_m))
@@ -222,6 +218,61 @@ impl MoverMotion {
     }
 }
 
+/// The movers' states at one instant, `movers[i].state(t_s)` for every mover: computed once per
+/// instant and shared by all the scatterers a mover carries (a lab-world person or car carries
+/// dozens), rather than once per scatterer.
+pub(crate) fn mover_states(movers: &[MoverMotion], t_s: f64) -> Vec<BodyState> {
+    movers.iter().map(|m| m.state(t_s)).collect()
+}
+
+/// A limb scatterer's state relative to its body at `t_s` (`l(sin β, 0, −cos β)` about the
+/// pivot, with its first and second time derivatives).
+fn limb_relative(pivot: &Vector3<f64>, l: f64, swing: &Oscillator, t_s: f64) -> BodyState {
+    let (be, bd, bdd) = swing.eval(t_s);
+    let (sn, cs) = be.sin_cos();
+    // d/dt of l(sin β, 0, −cos β) = lβ̇(cos β, 0, sin β); second derivative adds
+    // lβ̇²(−sin β, 0, cos β).
+    BodyState::translation([
+        pivot + Vector3::new(l * sn, 0.0, -l * cs),
+        Vector3::new(l * bd * cs, 0.0, l * bd * sn),
+        Vector3::new(
+            l * (bdd * cs - bd * bd * sn),
+            0.0,
+            l * (bdd * sn + bd * bd * cs),
+        ),
+    ])
+}
+
+/// Position (world, m) of a scatterer at `t_s` and the rotation of its frame (`None` for a
+/// static scatterer: the world frame), from the movers' states at that instant
+/// ([`mover_states`]). The same floating-point operations as the position of
+/// [`scatterer_kinematics`], so the same bits; the derivatives, which the echo's three-instant
+/// length fit does not use, are not formed.
+pub(crate) fn scatterer_pose_with(
+    s: &Scatterer,
+    states: &[BodyState],
+    t_s: f64,
+) -> (Vector3<f64>, Option<UnitQuaternion<f64>>) {
+    match &s.anchor {
+        Anchor::Static(p) => (*p, None),
+        Anchor::Body { body, local } => {
+            let b = &states[*body];
+            (b.pos + b.rot * local, Some(b.rot))
+        }
+        Anchor::Limb {
+            body,
+            pivot,
+            length_m,
+            swing,
+        } => {
+            let b = &states[*body];
+            // The position of `b.compose(&rel)`: `b.pos + b.rot·rel.pos`.
+            let rel = limb_relative(pivot, *length_m, swing, t_s);
+            (b.pos + b.rot * rel.pos, Some(b.rot))
+        }
+    }
+}
+
 /// State of a scatterer at `t_s`: position, velocity, acceleration (world) and, for aspect
 /// evaluation, the rotation of its frame.
 pub(crate) fn scatterer_kinematics(
@@ -245,20 +296,7 @@ pub(crate) fn scatterer_kinematics(
             swing,
         } => {
             let b = movers[*body].state(t_s);
-            let (be, bd, bdd) = swing.eval(t_s);
-            let (sn, cs) = be.sin_cos();
-            let l = *length_m;
-            // d/dt of l(sin β, 0, −cos β) = lβ̇(cos β, 0, sin β); second derivative adds
-            // lβ̇²(−sin β, 0, cos β).
-            let rel = BodyState::translation([
-                pivot + Vector3::new(l * sn, 0.0, -l * cs),
-                Vector3::new(l * bd * cs, 0.0, l * bd * sn),
-                Vector3::new(
-                    l * (bdd * cs - bd * bd * sn),
-                    0.0,
-                    l * (bdd * sn + bd * bd * cs),
-                ),
-            ]);
+            let rel = limb_relative(pivot, *length_m, swing, t_s);
             let w = b.compose(&rel);
             ([w.pos, w.vel, w.acc], b.rot)
         }

@@ -18,7 +18,8 @@
 //! bounce point leaving a wall) thus switches at most half a frame's active time early or late
 //! (±20 ms for the paper config: 5 mm of travel at 0.25 m/s); no path length is approximated.
 
-use crate::objects::{Plane, scatterer_kinematics};
+use crate::kin::BodyState;
+use crate::objects::{Plane, mover_states, scatterer_kinematics, scatterer_pose_with};
 use crate::world::SimWorld;
 use egoradar_signal::{Echo, EchoSource, PathLength, fires};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -89,33 +90,8 @@ pub struct PropagationPath {
 /// a surface reports a hit at toi 0.
 const RAY_EPS_M: f64 = 1e-4;
 
-type Kin = [Vector3<f64>; 3];
-
-fn leg_length(q: &Kin, a: &Kin) -> (PathLength, Vector3<f64>) {
-    let d = q[0] - a[0];
-    let dd = q[1] - a[1];
-    let ddd = q[2] - a[2];
-    let l = d.norm();
-    let u = d / l;
-    let rate = u.dot(&dd);
-    let accel = (dd.norm_squared() - rate * rate) / l + u.dot(&ddd);
-    (
-        PathLength {
-            length_m: l,
-            rate_m_s: rate,
-            accel_m_s2: accel,
-        },
-        u,
-    )
-}
-
-fn mirror_kin(p: &Plane, k: &Kin) -> Kin {
-    [
-        p.mirror_point(&k[0]),
-        p.mirror_vec(&k[1]),
-        p.mirror_vec(&k[2]),
-    ]
-}
+/// Antenna positions (world, m) of a radar state: TX1–3 and RX1–4.
+type Antennas = ([Vector3<f64>; 3], [Vector3<f64>; 4]);
 
 /// The image of `q` seen along `leg` from the antenna side: `M_w1(M_w2(…M_wk(q)))` (module doc).
 fn leg_image(planes: &[Plane], q: &Vector3<f64>, leg: &Leg) -> Vector3<f64> {
@@ -375,18 +351,24 @@ impl SimWorld {
     /// `tx_mask` (bit `i` = TX`i+1`) filled and the others left zero
     /// ([`EchoSource::echoes_firing`]); TX1's leg is always computed, since it gives the
     /// departure direction and TX-side leg of the radar equation.
+    ///
+    /// Only the lengths at `t_s` are filled in `path`: the rate and acceleration terms are
+    /// left zero for [`Self::echoes_for`], which fits them through the exact lengths at three
+    /// instants of the ramp. `states` are the movers' states at `t_s` ([`mover_states`]), `ant`
+    /// the antenna positions then.
     #[allow(clippy::too_many_arguments)]
     fn echo_of(
         &self,
         p: &PathSpec,
         t_s: f64,
-        tx: &[Kin; 3],
-        rx: &[Kin; 4],
+        states: &[BodyState],
+        ant: &Antennas,
         rinv: &UnitQuaternion<f64>,
         tx_mask: u8,
         out: &mut Vec<Echo>,
     ) {
         let planes = &self.objs.planes;
+        let (tx, rx) = ant;
         match *p {
             PathSpec::Scatter {
                 scat,
@@ -394,47 +376,52 @@ impl SimWorld {
                 rx: lrx,
             } => {
                 let s = &self.objs.scatterers[scat as usize];
-                let (q, rot) = scatterer_kinematics(s, &self.objs.movers, t_s);
-                let image = |leg: &Leg| {
-                    let mut k = q;
-                    for &w in leg.planes().iter().rev() {
-                        k = mirror_kin(&planes[w as usize], &k);
-                    }
-                    k
-                };
-                let (qt, qr) = (image(&ltx), image(&lrx));
-                let mut tl = [PathLength::default(); 3];
-                let mut rl = [PathLength::default(); 4];
+                let (q, rot) = scatterer_pose_with(s, states, t_s);
+                let (qt, qr) = (leg_image(planes, &q, &ltx), leg_image(planes, &q, &lrx));
+                let mut tl = [0.0; 3];
+                let mut rl = [0.0; 4];
                 let mut dep = Vector3::zeros();
                 let mut arr = Vector3::zeros();
                 for i in 0..3 {
                     if i != 0 && !fires(tx_mask, i) {
                         continue;
                     }
-                    let (l, u) = leg_length(&qt, &tx[i]);
-                    tl[i] = l;
+                    let d = qt - tx[i];
+                    tl[i] = d.norm();
                     if i == 0 {
-                        dep = u;
+                        dep = d / tl[0];
                     }
                 }
                 for j in 0..4 {
-                    let (l, u) = leg_length(&qr, &rx[j]);
-                    rl[j] = l;
+                    let d = qr - rx[j];
+                    rl[j] = d.norm();
                     if j == 0 {
-                        arr = u;
+                        arr = d / rl[0];
                     }
                 }
                 let mut rcs = s.rcs_m2;
                 if let Some(a) = &s.aspect {
-                    // Incidence directions at the scatterer: toward the antenna's image.
-                    let inc = |leg: &Leg, ant: &Vector3<f64>| {
-                        let mut x = *ant;
-                        for &w in leg.planes() {
-                            x = planes[w as usize].mirror_point(&x);
+                    // Incidence directions at the scatterer: toward the antenna's image. On a
+                    // direct leg that is `−d/|d|` of the leg's own `d = q − antenna`, the
+                    // departure or arrival direction above (the same bits as normalising
+                    // `antenna − q`: negation and subtraction commute exactly).
+                    let rot_inv = rot.map(|r| r.inverse());
+                    let inc = |leg: &Leg, ant: &Vector3<f64>, own: &Vector3<f64>| {
+                        let world = if leg.n == 0 {
+                            -own
+                        } else {
+                            let mut x = *ant;
+                            for &w in leg.planes() {
+                                x = planes[w as usize].mirror_point(&x);
+                            }
+                            (x - q).normalize()
+                        };
+                        match &rot_inv {
+                            Some(r) => r * world,
+                            None => world,
                         }
-                        rot.inverse() * (x - q[0]).normalize()
                     };
-                    let g = a.gain(&inc(&ltx, &tx[0][0])) * a.gain(&inc(&lrx, &rx[0][0]));
+                    let g = a.gain(&inc(&ltx, &tx[0], &dep)) * a.gain(&inc(&lrx, &rx[0], &arr));
                     rcs *= g.sqrt();
                     if rcs <= 0.0 {
                         return;
@@ -453,11 +440,7 @@ impl SimWorld {
                         continue;
                     }
                     for (j, pl) in row.iter_mut().enumerate() {
-                        *pl = PathLength {
-                            length_m: tl[i].length_m + rl[j].length_m,
-                            rate_m_s: tl[i].rate_m_s + rl[j].rate_m_s,
-                            accel_m_s2: tl[i].accel_m_s2 + rl[j].accel_m_s2,
-                        };
+                        pl.length_m = tl[i] + rl[j];
                     }
                 }
                 out.push(Echo {
@@ -465,8 +448,8 @@ impl SimWorld {
                     rcs_m2: rcs,
                     departure_dir: rinv * dep,
                     arrival_dir: rinv * arr,
-                    tx_leg_m: tl[0].length_m,
-                    rx_leg_m: rl[0].length_m,
+                    tx_leg_m: tl[0],
+                    rx_leg_m: rl[0],
                     reflection_gain: gain,
                     // A specular bounce flips the field's sign (Fresnel coefficient ≈ −|Γ|).
                     phase_rad: s.phase_rad + std::f64::consts::PI * bounces as f64,
@@ -481,13 +464,13 @@ impl SimWorld {
                     if !fires(tx_mask, i) {
                         continue;
                     }
-                    let img = mirror_kin(w, &tx[i]);
+                    let img = w.mirror_point(&tx[i]);
                     for (j, pl) in row.iter_mut().enumerate() {
-                        *pl = leg_length(&img, &rx[j]).0;
+                        pl.length_m = (img - rx[j]).norm();
                     }
                 }
-                let d = w.distance(&rx[0][0]).abs();
-                let toward = -w.normal * w.distance(&rx[0][0]).signum();
+                let d = w.distance(&rx[0]).abs();
+                let toward = -w.normal * w.distance(&rx[0]).signum();
                 out.push(Echo {
                     path,
                     // Mirror return of a large plane at distance d: the radar equation
@@ -509,12 +492,13 @@ impl SimWorld {
 
     /// Exact lengths `|Q − p_tx| + |Q' − p_rx|` of one path at `t_s` for every (TX, RX) pair
     /// of a TX in `tx_mask` (the other rows zero).
+    /// `states` are the movers' states at `t_s` ([`mover_states`]).
     fn lengths_of(
         &self,
         p: &PathSpec,
         t_s: f64,
-        tx: &[Vector3<f64>; 3],
-        rx: &[Vector3<f64>; 4],
+        states: &[BodyState],
+        (tx, rx): &Antennas,
         tx_mask: u8,
     ) -> [[f64; 4]; 3] {
         let planes = &self.objs.planes;
@@ -526,11 +510,8 @@ impl SimWorld {
                 rx: lrx,
             } => {
                 let s = &self.objs.scatterers[scat as usize];
-                let (q, _) = scatterer_kinematics(s, &self.objs.movers, t_s);
-                let (qt, qr) = (
-                    leg_image(planes, &q[0], &ltx),
-                    leg_image(planes, &q[0], &lrx),
-                );
+                let (q, _) = scatterer_pose_with(s, states, t_s);
+                let (qt, qr) = (leg_image(planes, &q, &ltx), leg_image(planes, &q, &lrx));
                 let rl: [f64; 4] = std::array::from_fn(|j| (qr - rx[j]).norm());
                 for (i, row) in out.iter_mut().enumerate() {
                     if !fires(tx_mask, i) {
@@ -558,9 +539,8 @@ impl SimWorld {
         out
     }
 
-    /// Antenna positions at `t_s`.
-    fn antennas(&self, t_s: f64) -> ([Vector3<f64>; 3], [Vector3<f64>; 4]) {
-        let r = self.radar_state(t_s);
+    /// Antenna positions of the radar state `r`.
+    fn antennas(&self, r: &BodyState) -> Antennas {
         (
             std::array::from_fn(|i| r.point_state(&self.geo.tx_m[i])[0]),
             std::array::from_fn(|j| r.point_state(&self.geo.rx_m[j])[0]),
@@ -587,20 +567,26 @@ impl SimWorld {
         out: &mut Vec<Echo>,
     ) {
         let r = self.radar_state(t_s);
-        let tx: [Kin; 3] = std::array::from_fn(|i| r.point_state(&self.geo.tx_m[i]));
-        let rx: [Kin; 4] = std::array::from_fn(|j| r.point_state(&self.geo.rx_m[j]));
+        let ant = self.antennas(&r);
         let rinv = r.rot.inverse();
         let ramp = self.cfg.frame_profile().ramp_end_time_s();
-        let (tx_m, rx_m) = self.antennas(t_s + 0.5 * ramp);
-        let (tx_e, rx_e) = self.antennas(t_s + ramp);
+        let (t_m, t_e) = (t_s + 0.5 * ramp, t_s + ramp);
+        let ant_m = self.antennas(&self.radar_state(t_m));
+        let ant_e = self.antennas(&self.radar_state(t_e));
+        let movers = &self.objs.movers;
+        let (s0, sm, se) = (
+            mover_states(movers, t_s),
+            mover_states(movers, t_m),
+            mover_states(movers, t_e),
+        );
         for p in paths {
             let start = out.len();
-            self.echo_of(p, t_s, &tx, &rx, &rinv, tx_mask, out);
+            self.echo_of(p, t_s, &s0, &ant, &rinv, tx_mask, out);
             if out.len() == start {
                 continue;
             }
-            let lm = self.lengths_of(p, t_s + 0.5 * ramp, &tx_m, &rx_m, tx_mask);
-            let le = self.lengths_of(p, t_s + ramp, &tx_e, &rx_e, tx_mask);
+            let lm = self.lengths_of(p, t_m, &sm, &ant_m, tx_mask);
+            let le = self.lengths_of(p, t_e, &se, &ant_e, tx_mask);
             let e = &mut out[start];
             for i in 0..3 {
                 if !fires(tx_mask, i) {
@@ -635,8 +621,8 @@ impl SimWorld {
             }
         };
         let r = self.radar_state(t_s);
-        let tx: [Kin; 3] = std::array::from_fn(|i| r.point_state(&self.geo.tx_m[i]));
-        let rx: [Kin; 4] = std::array::from_fn(|j| r.point_state(&self.geo.rx_m[j]));
+        let ant = self.antennas(&r);
+        let states = mover_states(&self.objs.movers, t_s);
         let rinv = r.rot.inverse();
         let planes = &self.objs.planes;
         let origin = r.pos;
@@ -644,7 +630,7 @@ impl SimWorld {
         let mut out = Vec::with_capacity(paths.len());
         for p in paths {
             echo.clear();
-            self.echo_of(p, t_s, &tx, &rx, &rinv, 0b111, &mut echo);
+            self.echo_of(p, t_s, &states, &ant, &rinv, 0b111, &mut echo);
             let Some(e) = echo.first() else {
                 continue;
             };
@@ -695,6 +681,59 @@ impl EchoSource for SimWorld {
             None => {
                 let paths = self.paths_at(t_ramp_s);
                 self.echoes_for(&paths, t_ramp_s, tx_mask, out);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::load::Scene;
+    use crate::objects::{Anchor, mover_states, scatterer_kinematics, scatterer_pose_with};
+
+    /// The echo path's shared per-instant mover states give every scatterer — static, carried
+    /// by a body, on a swinging limb — the position and frame rotation of the per-scatterer
+    /// kinematics, bit for bit, so the capture's bytes do not depend on which one runs.
+    #[test]
+    fn shared_mover_states_give_the_per_scatterer_pose_bit_for_bit() {
+        let cfg = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/radar/iwr1843_radartrack.cfg"
+        ))
+        .unwrap();
+        let text = "radar_cfg = \"x.cfg\"\nduration_s = 1.0\nseed = 5\n\
+            [platform]\nkind = \"ugv\"\nheading_deg = 90.0\nspeed_m_s = 0.3\n\
+            [platform.mount]\nposition_m = [0.0, 0.0, 0.25]\n\
+            [[reflectors]]\nkind = \"corner\"\nposition_m = [0.0, 5.0, 0.25]\n\
+            [[movers]]\nkind = \"person\"\nwaypoints_m = [[-1.0, 4.0], [1.0, 4.5]]\nspeed_m_s = 1.2\n\
+            [[movers]]\nkind = \"car\"\nwaypoints_m = [[1.0, 3.0], [-1.0, 3.5]]\nspeed_m_s = 0.7\n\
+            [realism.objects]\nenabled = true\n";
+        let w = Scene::from_toml_str(text, "t.toml", &|_| Ok(cfg.clone()))
+            .unwrap()
+            .build()
+            .unwrap();
+        let kinds =
+            |f: fn(&Anchor) -> bool| w.objs.scatterers.iter().filter(|s| f(&s.anchor)).count();
+        assert!(kinds(|a| matches!(a, Anchor::Static(_))) > 0);
+        assert!(kinds(|a| matches!(a, Anchor::Body { .. })) > 10);
+        assert!(kinds(|a| matches!(a, Anchor::Limb { .. })) > 0);
+        for t in [0.0, 0.0137, 0.31, 0.77] {
+            let states = mover_states(&w.objs.movers, t);
+            for s in &w.objs.scatterers {
+                let (k, rot) = scatterer_kinematics(s, &w.objs.movers, t);
+                let (q, r) = scatterer_pose_with(s, &states, t);
+                let bits = |v: &nalgebra::Vector3<f64>| v.map(f64::to_bits);
+                assert_eq!(bits(&q), bits(&k[0]), "{} at {t} s", s.source);
+                match (&s.anchor, r) {
+                    (Anchor::Static(_), None) => {}
+                    (_, Some(r)) => {
+                        assert_eq!(r.coords.map(f64::to_bits), rot.coords.map(f64::to_bits))
+                    }
+                    _ => panic!(
+                        "{}: rotation present for a static scatterer or missing",
+                        s.source
+                    ),
+                }
             }
         }
     }
