@@ -327,6 +327,13 @@ impl SimWorld {
         out
     }
 
+    /// The number of propagation paths present at `t_s`, decided afresh (line of sight, the
+    /// image-method legs and their occlusion tests) rather than taken from the frame's cache:
+    /// the once-per-frame cost of the path set, for benchmarks.
+    pub fn count_paths_uncached(&self, t_s: f64) -> usize {
+        self.paths_at(t_s).len()
+    }
+
     /// The cached paths of a frame.
     pub(crate) fn frame_paths(&self, frame: u64) -> &[PathSpec] {
         match self.frame_cache.get(frame as usize) {
