@@ -108,7 +108,9 @@ def estimate(
     Returns one dict per frame and method:
     ``frame``, ``method``, ``status`` (``"ok"`` or why there is no estimate), ``speed_m_s``,
     ``sigma_speed_m_s``, ``velocity_m_s`` (``(vx, vy, vz)``, ``vz`` ``None`` when not
-    observed), ``covariance_m2_s2`` (3×3), ``heading_rad``, ``n_static``.
+    observed), ``covariance_m2_s2`` (3×3), ``vz_gradient`` (how far the velocity moves per
+    m/s of a true v_z the fit did not estimate, ``None`` when v_z was estimated or the method
+    does not give it; docs/CRB.md §8), ``heading_rad``, ``n_static``.
     """
     return _native.estimate(
         _cube(adc),

@@ -42,6 +42,11 @@ def test_equals_the_cli_estimate(scene, frames, seed, cli, cli_capture):
         assert float(want[1]) == pytest.approx(o["sigma_speed_m_s"], rel=1e-3)
         cov = np.array(o["covariance_m2_s2"])
         assert cov.shape == (3, 3) and np.allclose(cov, cov.T)
+        # A least-squares fit without v_z says how much of the true v_z it takes in.
+        if o["method"] == "doppler-lsq":
+            assert (o["vz_gradient"] is None) == (v[2] is not None), o
+            if v[2] is None:
+                assert len(o["vz_gradient"]) == 3 and o["vz_gradient"][2] == 0.0, o
 
 
 def test_closed_loop_sub_doppler_within_1mm_s():

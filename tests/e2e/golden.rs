@@ -260,15 +260,15 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "c9675f53d65d6f022f96b70a85a0376bee29cdfd119069a5b164f81813ab3f61",
+                "fe5de4f0e648fca2fc45a0d0a3cae4cb8e4d2b674cc16e2a3f8f1cf5b0152d3d",
             ),
             (
                 "results.json",
-                "eb3bd0a2a5f7e3fa92a8cf2a9d567414d3b020b69cd3d80159343a2140d58065",
+                "90b6b25bb4384a31dbe1d37cbc8bb538b51e5e9259487b19acb75e0465d37961",
             ),
             (
                 "report.md",
-                "4ff58ea0451c14306d1a236f950ff1d6c62a832d27314d12d8e9705757d9987a",
+                "4ae149074683dc54a9f2caa5f11f5c953599d882aba5a4905e3a37aa1bd760f7",
             ),
             (
                 "run.json",

@@ -297,28 +297,44 @@ pub(crate) fn render_calibration(
     out
 }
 
-/// ` (by method: a 3, b 1; N of them planar with |v_z| > |error|, …)` for the implausible
-/// line: which methods, and how many are planar estimates (v_z not observed) on frames whose
-/// true vertical speed is larger than the error. A planar fit reads `v_z·sin φ_i` of each
-/// point at elevation φ_i into its radial velocities, so its error from v_z is at most |v_z|:
-/// only these rows can the unobserved v_z explain (a necessary condition, not a proof).
+/// ` (by method: a 3, b 1; N of them …)` for the implausible line: which methods, and how
+/// many rows an unestimated v_z explains. A planar fit reads `v_z·sin φ_i` of each point at
+/// elevation φ_i into its radial velocities (docs/CRB.md §8). Where the method gives its
+/// `∂speed/∂v_z` (`dspeed_dvz`), a row is its v_z leak when its signed error less
+/// `dspeed_dvz·v_z` (the truth's v_z) is within 10 σ — the error is what the fit's own
+/// geometry passes on of the true v_z. Without the gradient, only a necessary condition is
+/// counted: a planar row whose |v_z| exceeds its error.
 fn implausible_breakdown(bad: &[&ResultRow]) -> String {
     let mut by: std::collections::BTreeMap<&str, usize> = Default::default();
     for r in bad {
         *by.entry(r.method.as_str()).or_default() += 1;
     }
     let methods: Vec<String> = by.iter().map(|(m, n)| format!("{m} {n}")).collect();
+    let leak = bad
+        .iter()
+        .filter(|r| {
+            match (
+                crate::metrics::signed_estimand_error(r),
+                r.dspeed_dvz,
+                r.sigma_speed_m_s,
+            ) {
+                (Some(e), Some(g), Some(s)) => (e - g * r.truth_vz_m_s).abs() <= 10.0 * s,
+                _ => false,
+            }
+        })
+        .count();
     let vz = bad
         .iter()
         .filter(|r| {
-            r.vx_m_s.is_some()
+            r.dspeed_dvz.is_none()
+                && r.vx_m_s.is_some()
                 && r.vz_m_s.is_none()
                 && r.estimand_abs_error_m_s()
                     .is_some_and(|e| r.truth_vz_m_s.abs() > e)
         })
         .count();
     format!(
-        " (by method: {}; {vz} of them planar with |v_z| > |error|, the only ones the unobserved v_z can explain)",
+        " (by method: {}; {leak} of them the fit's own leak of the true v_z, which it did not estimate: within 10 σ once its ∂speed/∂v_z × v_z is taken off; {vz} more planar, without that gradient, with |v_z| > |error|)",
         methods.join(", ")
     )
 }
@@ -362,15 +378,24 @@ mod tests {
             r.status = crate::results::RowStatus::Ok;
             r
         };
+        let with_gradient = |g: f64, vz_truth: f64| {
+            let mut r = row("c", vz_truth, 0.203, None);
+            r.dspeed_dvz = Some(g);
+            r
+        };
         let rows = [
             row("a", 0.1, 0.203, None), // planar, 3 mm/s off, |v_z| 100 mm/s: explained
             row("a", 0.001, 0.203, None), // planar, 3 mm/s off, |v_z| 1 mm/s: not
             row("b", 0.1, 0.203, Some(0.1)), // 3-D: v_z was estimated, not explained by it
+            // 3 mm/s off with ∂speed/∂v_z = 0.03 and v_z = 0.1 m/s: exactly its leak.
+            with_gradient(0.03, 0.1),
+            // The same gradient, but v_z = 0.05: a 1.5 mm/s leak leaves 1.5 mm/s ≫ 10 σ.
+            with_gradient(0.03, 0.05),
         ];
         let bad: Vec<&ResultRow> = rows.iter().collect();
         assert_eq!(
             implausible_breakdown(&bad),
-            " (by method: a 2, b 1; 1 of them planar with |v_z| > |error|, the only ones the unobserved v_z can explain)"
+            " (by method: a 2, b 1, c 2; 1 of them the fit's own leak of the true v_z, which it did not estimate: within 10 σ once its ∂speed/∂v_z × v_z is taken off; 1 more planar, without that gradient, with |v_z| > |error|)"
         );
     }
 }

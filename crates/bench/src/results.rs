@@ -62,6 +62,11 @@ pub struct ResultRow {
     /// the truth a paper would score against. Empty otherwise.
     #[serde(default)]
     pub mocap_speed_m_s: Option<f64>,
+    /// `∂speed/∂v_z` of an estimate made without v_z (dimensionless;
+    /// `egoradar_estimator::Velocity::speed_vz_gradient`): how much of the truth's v_z its
+    /// speed takes in, when the method computes it. Empty otherwise.
+    #[serde(default)]
+    pub dspeed_dvz: Option<f64>,
 }
 
 /// A row's outcome: an estimate, or why there is none. Serialised as the one string
@@ -204,6 +209,7 @@ impl ResultRow {
             sigma_speed_m_s: None,
             snr_db,
             mocap_speed_m_s: None,
+            dspeed_dvz: None,
         }
     }
 
@@ -230,6 +236,7 @@ impl ResultRow {
             self.vx_m_s = Some(v.x_m_s);
             self.vy_m_s = Some(v.y_m_s);
             self.vz_m_s = v.z_m_s;
+            self.dspeed_dvz = v.speed_vz_gradient();
         }
         self.heading_rad = e.heading_rad;
         self.n_static = Some(e.n_static as u32);
@@ -417,6 +424,7 @@ mod tests {
             sigma_speed_m_s: est.map(|_| 2e-4),
             snr_db: None,
             mocap_speed_m_s: None,
+            dspeed_dvz: None,
         }
     }
 

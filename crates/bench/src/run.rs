@@ -430,7 +430,7 @@ pub(crate) fn run_world(
                     if let (Ok(p), false) = (product, e.diagnostics.labels.is_empty()) {
                         let v = truth.velocity_radar_m_s;
                         let vt = [v.x, v.y, v.z];
-                        let model = e.velocity_model(out.heading_prior_rad);
+                        let model = e.velocity_model(m.heading_prior_rad);
                         row.crb_speed_m_s =
                             frame_crb(p, &e.diagnostics.labels, vt, model).speed_m_s;
                     }

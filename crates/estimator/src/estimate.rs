@@ -177,9 +177,26 @@ pub struct Velocity {
     /// or its residuals (`docs/CRB.md`). When `z_m_s` is `None` the z row and column are zero:
     /// v_z was not estimated and the matrix says nothing about it.
     pub covariance_m2_s2: [[f64; 3]; 3],
+    /// `∂v̂/∂v_z` (m/s per m/s, radar frame; z = 0): how far the estimate moves per m/s of a
+    /// true v_z that the model did not estimate (it took v_z = 0), when the method computes
+    /// it — the least-squares fits of the Doppler methods (`docs/CRB.md` §8). A point at
+    /// elevation φ measures `v_r = −û·v` with `û_z = sin φ`, so an unestimated v_z moves the
+    /// fit by `−G·û_z·v_z`, `G` the fit's linear map from radial velocities to its unknowns;
+    /// points off the azimuth plane make it non-zero, and the covariance does not contain it
+    /// (v_z is not a noise). `None` when v_z is estimated or the method does not compute it.
+    pub vz_gradient: Option<[f64; 3]>,
 }
 
 impl Velocity {
+    /// `∂|v̂|/∂v_z` (dimensionless) of the speed an estimate without v_z reports (its planar
+    /// speed): `(v̂·∂v̂/∂v_z)/|v̂|` from [`Self::vz_gradient`]; `None` without it or at v̂ = 0.
+    pub fn speed_vz_gradient(&self) -> Option<f64> {
+        let g = self.vz_gradient?;
+        let v = self.vector_m_s();
+        let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        (s > 0.0).then(|| (v[0] * g[0] + v[1] * g[1] + v[2] * g[2]) / s)
+    }
+
     /// The vector with an unestimated v_z taken as 0 (for speeds and headings only).
     pub fn vector_m_s(&self) -> [f64; 3] {
         [self.x_m_s, self.y_m_s, self.z_m_s.unwrap_or(0.0)]
@@ -360,10 +377,7 @@ pub enum NoEstimate {
     /// The fit has no redundant point (dof = n − unknowns < 1), or its residuals are larger
     /// than the points' uncertainties allow (χ² test): a mover in the static set, a ghost, or
     /// an exactly determined "fit" that radial velocities cannot check.
-    #[error(
-        "underdetermined fit: {points} points for {unknowns} unknowns{}",
-        residual_text(*chi2_per_dof, *limit_per_dof)
-    )]
+    #[error("{}", fit_refusal(*points, *unknowns, *chi2_per_dof, *limit_per_dof))]
     Underdetermined {
         /// Points in the fit.
         points: usize,
@@ -432,10 +446,16 @@ pub enum NoEstimate {
     Unsupported(String),
 }
 
-fn residual_text(chi2: Option<f64>, limit: Option<f64>) -> String {
+/// The words of [`NoEstimate::Underdetermined`]: a fit with a redundant point whose residual
+/// test failed is over-, not underdetermined, and says so.
+fn fit_refusal(points: usize, unknowns: usize, chi2: Option<f64>, limit: Option<f64>) -> String {
     match (chi2, limit) {
-        (Some(c), Some(l)) => format!(", residual χ²/dof {c:.3} > {l:.3}"),
-        _ => " (no redundant point)".into(),
+        (Some(c), Some(l)) => format!(
+            "inconsistent fit: {points} points for {unknowns} unknowns, residual χ²/dof {c:.3} > {l:.3} (the points disagree beyond their noise)"
+        ),
+        _ => format!(
+            "underdetermined fit: {points} points for {unknowns} unknowns (no redundant point)"
+        ),
     }
 }
 
@@ -445,6 +465,12 @@ pub trait SpeedEstimator: Send {
     fn name(&self) -> &'static str;
     /// Estimate the ego speed of one frame.
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate>;
+    /// Whether the method uses [`FrameInput`]'s motion prior when one is given (a method
+    /// defined without priors, `kellner`, ignores it). Its estimates are then made under the
+    /// prior's model, and their Cramér–Rao bound is that model's.
+    fn uses_motion_prior(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]
@@ -461,6 +487,7 @@ mod tests {
                 [0.0, diag[1], 0.0],
                 [0.0, 0.0, diag[2]],
             ],
+            vz_gradient: None,
         }
     }
 

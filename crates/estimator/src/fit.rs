@@ -100,6 +100,9 @@ pub struct VelocityFit {
     pub expected_chi2: f64,
     /// The factor applied to the covariance (≥ 1; 1 without the Birge ratio).
     pub covariance_scale: f64,
+    /// `∂v/∂v_z` of the fitted velocity (radar frame) for a model that does not estimate
+    /// v_z ([`crate::estimate::Velocity::vz_gradient`]; module docs); `None` for `Full`.
+    pub vz_gradient: Option<[f64; 3]>,
 }
 
 /// The residual χ² of a method's last [`POOL_FRAMES`] accepted fits (module docs; `docs/CRB.md`
@@ -162,6 +165,7 @@ impl VelocityFit {
             y_m_s: v[1],
             z_m_s: matches!(self.model, VelocityModel::Full).then_some(v[2]),
             covariance_m2_s2: cov,
+            vz_gradient: self.vz_gradient,
         }
     }
 }
@@ -268,6 +272,8 @@ pub fn fit_velocity(
     };
     let mut s2 = s2_at(&th);
     let mut huber = vec![1.0; n];
+    // The weights of the last solve, which made `th` (for the v_z gradient).
+    let mut w_final = vec![1.0; n];
     let iters = if opts.weighted { 20 } else { 3 };
     for _ in 0..iters {
         if !opts.weighted {
@@ -278,6 +284,7 @@ pub fn fit_velocity(
         let Some((next, _)) = solve(&w) else { break };
         let moved = (&next - &th).norm();
         th = next;
+        w_final = w;
         s2 = s2_at(&th);
         if let Some(k) = opts.huber_k {
             for i in 0..n {
@@ -371,6 +378,7 @@ pub fn fit_velocity(
         1.0
     };
     let cov = cov * birge;
+    let vz_gradient = vz_gradient(&h, points, model, opts.weighted.then_some(&w_final[..]));
     let v = model.velocity(th.as_slice());
     if v.iter().chain(cov.iter()).any(|x| !x.is_finite()) {
         return Err(ill(f64::INFINITY, opts.max_cond));
@@ -385,12 +393,37 @@ pub fn fit_velocity(
         chi2_s,
         expected_chi2,
         covariance_scale: birge,
+        vz_gradient,
     };
     // The speed's σ (gᵀΣg) can still overflow where Σ is finite but huge.
     if !fit.velocity().sigma_speed_m_s().is_finite() {
         return Err(ill(f64::INFINITY, opts.max_cond));
     }
     Ok(fit)
+}
+
+/// `∂v/∂v_z` of a fit that does not estimate v_z (module docs): the points measure
+/// `y_i = hᵢᵀθ − û_z,i·v_z`, so the estimate `θ̂ = G·y`, `G = (HᵀWH)⁻¹HᵀW` (W the last solve's
+/// weights; the identity for plain LS), moves by `−G·û_z` per m/s of v_z, and the velocity by
+/// `A·(−G·û_z)` with `A = ∂v/∂θ` (first order: the effective variances, and so W, held
+/// fixed). `None` for the `Full` model, or when the normal matrix does not invert.
+fn vz_gradient(
+    h: &DMatrix<f64>,
+    points: &[PointSigma],
+    model: VelocityModel,
+    weights: Option<&[f64]>,
+) -> Option<[f64; 3]> {
+    if matches!(model, VelocityModel::Full) {
+        return None;
+    }
+    let n = points.len();
+    let w = DVector::from_iterator(n, (0..n).map(|i| weights.map_or(1.0, |w| w[i]).max(0.0)));
+    let uz = DVector::from_iterator(n, points.iter().map(|p| p.direction[2]));
+    let hw = h.transpose() * DMatrix::from_diagonal(&w);
+    let g_theta = -((&hw * h).try_inverse()? * hw * uz);
+    let g = model.jacobian() * g_theta;
+    let out = [g[0], g[1], g[2]];
+    out.iter().all(|x| x.is_finite()).then_some(out)
 }
 
 /// Refuse a speed past the unambiguous velocity `v_max_m_s` (m/s).
@@ -422,6 +455,63 @@ mod tests {
                 sigma_uz: 0.0,
             })
             .collect()
+    }
+
+    /// A planar fit of points off the azimuth plane takes in the true v_z it does not
+    /// estimate by exactly its reported gradient (the map is linear at fixed weights), for
+    /// weighted and plain LS; the speed's gradient gives the speed error to first order.
+    #[test]
+    fn a_planar_fit_reports_how_much_of_the_true_vz_it_takes_in() {
+        let v = [0.05, 0.3, 0.12];
+        let pts: Vec<PointSigma> = [(-0.5, 0.07), (-0.1, 0.09), (0.3, 0.06), (0.6, 0.1)]
+            .iter()
+            .map(|&(az, el): &(f64, f64)| {
+                let u = [el.cos() * az.sin(), el.cos() * az.cos(), el.sin()];
+                PointSigma {
+                    direction: u,
+                    radial_velocity_m_s: -(u[0] * v[0] + u[1] * v[1] + u[2] * v[2]),
+                    sigma_vr_m_s: 5e-3,
+                    sigma_ux: 0.0,
+                    sigma_uz: 0.0,
+                }
+            })
+            .collect();
+        for weighted in [true, false] {
+            let opts = FitOptions {
+                weighted,
+                ..FitOptions::default()
+            };
+            let fit = fit_velocity(&pts, VelocityModel::Planar, &opts).unwrap();
+            let g = fit.vz_gradient.expect("planar fits give the gradient");
+            for i in 0..2 {
+                let leak = fit.velocity_m_s[i] - v[i];
+                assert!(
+                    (leak - g[i] * v[2]).abs() < 1e-12,
+                    "{weighted} {i}: {leak} vs {}",
+                    g[i] * v[2]
+                );
+            }
+            assert!(
+                g[0].abs() + g[1].abs() > 0.01,
+                "off-plane points leak: {g:?}"
+            );
+            let speed_leak = fit.velocity().speed_vz_gradient().unwrap() * v[2];
+            let speed_err = fit.velocity_m_s[0].hypot(fit.velocity_m_s[1]) - v[0].hypot(v[1]);
+            assert!(
+                (speed_err - speed_leak).abs() < 0.02 * speed_err.abs(),
+                "{speed_err} vs {speed_leak}"
+            );
+        }
+        // In the azimuth plane nothing leaks; a 3-D fit has no gradient.
+        let vr = |az: f64| (az, -(az.sin() * v[0] + az.cos() * v[1]));
+        let flat = planar_points(&[vr(-0.5), vr(0.0), vr(0.4)], 1e-3);
+        let g = fit_velocity(&flat, VelocityModel::Planar, &FitOptions::default())
+            .unwrap()
+            .vz_gradient
+            .unwrap();
+        assert!(g.iter().all(|x| x.abs() < 1e-15), "{g:?}");
+        let full = fit_velocity(&pts, VelocityModel::Full, &FitOptions::default()).unwrap();
+        assert_eq!(full.vz_gradient, None);
     }
 
     #[test]

@@ -26,6 +26,9 @@ pub struct MethodOutcome {
     pub method: &'static str,
     /// Its estimate, or why there is none.
     pub result: Result<Estimate, NoEstimate>,
+    /// The heading prior this method used (rad): the frame's, unless the method ignores
+    /// priors ([`SpeedEstimator::uses_motion_prior`]); the model of its estimate's bound.
+    pub heading_prior_rad: Option<f64>,
     /// Wall time of the method's own estimate (s); not a result (it differs run to run).
     pub latency_s: f64,
 }
@@ -93,6 +96,7 @@ impl FramePipeline {
                 MethodOutcome {
                     method: m.name(),
                     result,
+                    heading_prior_rad: heading_prior_rad.filter(|_| m.uses_motion_prior()),
                     latency_s: t.elapsed().as_secs_f64(),
                 }
             })

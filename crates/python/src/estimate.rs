@@ -126,10 +126,12 @@ fn outcome_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict
                         rows.append(r.to_vec())?;
                     }
                     d.set_item("covariance_m2_s2", rows)?;
+                    d.set_item("vz_gradient", v.vz_gradient.map(|g| (g[0], g[1], g[2])))?;
                 }
                 None => {
                     d.set_item("velocity_m_s", py.None())?;
                     d.set_item("covariance_m2_s2", py.None())?;
+                    d.set_item("vz_gradient", py.None())?;
                 }
             }
             d.set_item("heading_rad", e.heading_rad)?;
@@ -142,6 +144,7 @@ fn outcome_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict
                 "sigma_speed_m_s",
                 "velocity_m_s",
                 "covariance_m2_s2",
+                "vz_gradient",
                 "heading_rad",
                 "n_static",
             ] {
@@ -156,7 +159,8 @@ fn outcome_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict
 /// sample]`, or one frame) with each method, as `egoradar estimate` does on a capture: one
 /// list entry per frame and method, `{"frame", "method", "status", "speed_m_s",
 /// "sigma_speed_m_s", "velocity_m_s": (vx, vy, vz | None) | None, "covariance_m2_s2": 3×3 |
-/// None, "heading_rad", "n_static"}`; `status` is `"ok"` or the reason there is no estimate.
+/// None, "vz_gradient": (dvx, dvy, dvz) per m/s of an unestimated v_z | None, "heading_rad",
+/// "n_static"}`; `status` is `"ok"` or the reason there is no estimate.
 /// Frames are numbered from `first_frame` (their times follow from it); `paper_segmentation`
 /// gives `radartrack` the paper's single-frame segmentation. The GIL is released.
 #[pyfunction]

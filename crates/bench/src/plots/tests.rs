@@ -36,6 +36,7 @@ fn rows() -> Vec<ResultRow> {
                 sigma_speed_m_s: None,
                 snr_db: Some(20.0),
                 mocap_speed_m_s: None,
+                dspeed_dvz: None,
             });
         }
     }

@@ -268,6 +268,11 @@ impl SpeedEstimator for ImuIntegration {
         "imu"
     }
 
+    /// Dead reckoning from the accelerometer and gyro alone: no heading or axis prior.
+    fn uses_motion_prior(&self) -> bool {
+        false
+    }
+
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate> {
         let imu = input.imu;
         if imu.first().is_none_or(|s| s.t_s > input.t_s) {
@@ -353,6 +358,7 @@ impl SpeedEstimator for ImuIntegration {
             y_m_s: v_b.y,
             z_m_s: Some(v_b.z),
             covariance_m2_s2: random_walk_cov(input.imu, self.align_s, input.t_s),
+            vz_gradient: None,
         };
         Ok(Estimate {
             speed_m_s: speed,
@@ -458,6 +464,7 @@ mod tests {
                     y_m_s: v.y,
                     z_m_s: Some(v.z),
                     covariance_m2_s2: [[1e-6, 0.0, 0.0], [0.0, 1e-6, 0.0], [0.0, 0.0, 1e-6]],
+                    vz_gradient: None,
                 }),
                 heading_rad: None,
                 n_static: 3,

@@ -134,6 +134,11 @@ impl SpeedEstimator for Kellner {
         "kellner"
     }
 
+    /// REVE has no priors: `kellner` ignores a heading or axis prior.
+    fn uses_motion_prior(&self) -> bool {
+        false
+    }
+
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate> {
         let prm = self.params.clone();
         let seed = self.seed;

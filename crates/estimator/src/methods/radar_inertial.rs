@@ -652,6 +652,7 @@ impl RadarInertial {
             y_m_s: v_out.y,
             z_m_s: Some(v_out.z),
             covariance_m2_s2,
+            vz_gradient: None,
         };
         Ok(Outcome::Done(Box::new(Estimate {
             speed_m_s: speed,
@@ -834,6 +835,7 @@ mod tests {
                     y_m_s: v.y - e,
                     z_m_s: None,
                     covariance_m2_s2: [[1e-6, 0.0, 0.0], [0.0, 1e-6, 0.0], [0.0, 0.0, 0.0]],
+                    vz_gradient: None,
                 }),
                 heading_rad: None,
                 n_static: 3,

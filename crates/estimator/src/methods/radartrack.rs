@@ -372,6 +372,9 @@ impl SpeedEstimator for RadarTrack {
                 y_m_s: speed * u[1],
                 z_m_s: None,
                 covariance_m2_s2: cov,
+                // The quartic's speed along the heading is not a linear fit: its v_z
+                // sensitivity is not computed.
+                vz_gradient: None,
             }),
             heading_rad: Some(alpha),
             n_static: seg.static_idx.len(),
