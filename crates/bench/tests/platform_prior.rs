@@ -65,3 +65,32 @@ fn the_axis_prior_estimates_two_static_points_among_a_mover_and_a_reversing_ugv(
     let (n, k, mae) = run("stress_reverse", "doppler-lsq", true);
     assert!(k == n && mae < 5e-3, "{k}/{n} frames, MAE {mae}");
 }
+
+/// A method that ignores priors (`kellner`, REVE) gives the same rows with `--prior platform`
+/// as without, its Cramér–Rao bound included: the bound is that of the model it estimated
+/// under, not the prior's. A method that uses the prior (`doppler-lsq`) gets the prior's
+/// bound, one unknown fewer, so a tighter one.
+#[test]
+fn a_method_that_ignores_the_prior_keeps_its_own_bound() {
+    let rows = |method: &str, prior: bool| {
+        let opts = RunOptions {
+            methods: vec![method.into()],
+            platform_prior: prior,
+            max_frames: Some(6),
+            ..Default::default()
+        };
+        run_scene(&entry("refl_3static"), &opts, &|_| {})
+            .unwrap()
+            .rows
+    };
+    let (without, with) = (rows("kellner", false), rows("kellner", true));
+    assert_eq!(without, with);
+    assert!(with.iter().filter(|r| r.crb_speed_m_s.is_some()).count() >= 4);
+    let (without, with) = (rows("doppler-lsq", false), rows("doppler-lsq", true));
+    let tighter = without
+        .iter()
+        .zip(&with)
+        .filter(|(a, b)| matches!((a.crb_speed_m_s, b.crb_speed_m_s), (Some(x), Some(y)) if y < x))
+        .count();
+    assert!(tighter >= 4, "{tighter} of {} frames", with.len());
+}

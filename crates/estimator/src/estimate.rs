@@ -465,8 +465,8 @@ pub trait SpeedEstimator: Send {
     fn name(&self) -> &'static str;
     /// Estimate the ego speed of one frame.
     fn estimate(&mut self, input: &FrameInput<'_>) -> Result<Estimate, NoEstimate>;
-    /// Whether the method uses [`FrameInput`]'s motion prior when one is given (a method
-    /// defined without priors, `kellner`, ignores it). Its estimates are then made under the
+    /// Whether the method uses [`FrameInput`]'s motion prior when one is given (`kellner`,
+    /// defined without priors, and `imu`, dead reckoning, ignore it). Its estimates are then made under the
     /// prior's model, and their Cramér–Rao bound is that model's.
     fn uses_motion_prior(&self) -> bool {
         true

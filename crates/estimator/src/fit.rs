@@ -29,6 +29,8 @@
 //!   [`POOL_FALSE_ALARM`], the covariance takes the pooled ratio `Σχ²_s/ΣE[χ²_s]` where it
 //!   exceeds the frame's own.
 //! - A speed past λ_eff/(4T) is [`NoEstimate::Aliased`].
+//! - Without v_z in the model, the fit gives `∂v/∂v_z` ([`VelocityFit::vz_gradient`]): how far
+//!   a true v_z, taken as 0, moves it through the points' elevations (`docs/CRB.md` §8, eq. 12).
 
 use crate::crb::{PointSigma, VelocityModel};
 use crate::estimate::{NoEstimate, Velocity};
@@ -101,7 +103,8 @@ pub struct VelocityFit {
     /// The factor applied to the covariance (≥ 1; 1 without the Birge ratio).
     pub covariance_scale: f64,
     /// `∂v/∂v_z` of the fitted velocity (radar frame) for a model that does not estimate
-    /// v_z ([`crate::estimate::Velocity::vz_gradient`]; module docs); `None` for `Full`.
+    /// v_z ([`crate::estimate::Velocity::vz_gradient`]; `docs/CRB.md` §8, eq. 12); `None` for
+    /// `Full`, or where the normal matrix does not invert or the result is not finite.
     pub vz_gradient: Option<[f64; 3]>,
 }
 
@@ -402,7 +405,7 @@ pub fn fit_velocity(
     Ok(fit)
 }
 
-/// `∂v/∂v_z` of a fit that does not estimate v_z (module docs): the points measure
+/// `∂v/∂v_z` of a fit that does not estimate v_z (`docs/CRB.md` §8, eq. 12): the points measure
 /// `y_i = hᵢᵀθ − û_z,i·v_z`, so the estimate `θ̂ = G·y`, `G = (HᵀWH)⁻¹HᵀW` (W the last solve's
 /// weights; the identity for plain LS), moves by `−G·û_z` per m/s of v_z, and the velocity by
 /// `A·(−G·û_z)` with `A = ∂v/∂θ` (first order: the effective variances, and so W, held

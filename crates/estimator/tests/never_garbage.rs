@@ -59,7 +59,8 @@ proptest! {
                 prop_assert!(all.into_iter().all(f64::is_finite), "{}: {:?}", m, vel);
                 if *m != "imu" {
                     prop_assert!(e.speed_m_s <= v_max, "{}: {} > v_max {}", m, e.speed_m_s, v_max);
-                    let unknowns = e.velocity_model(prior).unknowns();
+                    let used = prior.filter(|_| est.uses_motion_prior());
+                    let unknowns = e.velocity_model(used).unknowns();
                     prop_assert!(e.n_static > unknowns, "{}: {} points for {} unknowns", m, e.n_static, unknowns);
                 }
             }

@@ -7,10 +7,10 @@
 //! straight line a→Q crosses w1, then (unfolding) w2…; a path is kept only if every bounce point
 //! lies inside its finite rectangle and every segment is unoccluded.
 //!
-//! Length derivatives: with `d = Q − a`, `ℓ = |d|`, `û = d/ℓ`: `ℓ̇ = û·ḋ`,
-//! `ℓ̈ = (|ḋ|² − ℓ̇²)/ℓ + û·d̈` (differentiate ℓ² = d·d twice); used for directions and
-//! check figures — the `Echo` expansion itself is fitted through exact lengths over the ramp
-//! (see `echoes_for`).
+//! Length derivatives: an echo's rate and acceleration terms are the quadratic through its exact
+//! lengths at three instants of the ramp (see `echoes_for`), not the analytic
+//! `ℓ̇ = û·ḋ`, `ℓ̈ = (|ḋ|² − ℓ̇²)/ℓ + û·d̈` (with `d = Q − a`, `ℓ = |d|`, `û = d/ℓ`), which
+//! miss what changes within the ramp (vibration); so an echo needs positions only.
 //!
 //! Caching (the approximation): the *set* of paths is decided once per frame, at the frame's
 //! truth time (middle loop), and reused for every chirp of the frame; lengths are always exact
@@ -410,8 +410,9 @@ impl SimWorld {
                 if let Some(a) = &s.aspect {
                     // Incidence directions at the scatterer: toward the antenna's image. On a
                     // direct leg that is `−d/|d|` of the leg's own `d = q − antenna`, the
-                    // departure or arrival direction above (the same bits as normalising
-                    // `antenna − q`: negation and subtraction commute exactly).
+                    // departure or arrival direction above: the same bits as normalising
+                    // `antenna − q`, but for the sign of a zero component (−0 for +0), which
+                    // the aspect law's dot product and its `c ≤ 0` test do not see.
                     let rot_inv = rot.map(|r| r.inverse());
                     let inc = |leg: &Leg, ant: &Vector3<f64>, own: &Vector3<f64>| {
                         let world = if leg.n == 0 {

@@ -277,6 +277,8 @@ impl SpeedEstimator for Kellner {
             vel.x_m_s = 0.0;
             vel.y_m_s = 0.0;
             vel.z_m_s = vel.z_m_s.map(|_| 0.0);
+            // The reported 0 does not move with an unestimated v_z.
+            vel.vz_gradient = None;
         }
         let v = vel.vector_m_s();
         let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
