@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 
 import numpy as np
 import pytest
@@ -47,6 +48,14 @@ def test_equals_the_cli_estimate(scene, frames, seed, cli, cli_capture):
             assert (o["vz_gradient"] is None) == (v[2] is not None), o
             if v[2] is None:
                 assert len(o["vz_gradient"]) == 3 and o["vz_gradient"][2] == 0.0, o
+        # The CLI's dspeed_dvz is the speed's share of that gradient, (v·g)/|v|.
+        g = o.get("vz_gradient")
+        if g is not None and o["speed_m_s"] > 0:
+            vv = [x or 0.0 for x in v]
+            share = sum(a * b for a, b in zip(vv, g)) / math.sqrt(sum(a * a for a in vv))
+            assert float(t["dspeed_dvz"]) == pytest.approx(share, abs=1.5e-6), (o, t)
+        else:
+            assert t["dspeed_dvz"] == "", (o, t)
 
 
 def test_closed_loop_sub_doppler_within_1mm_s():

@@ -105,13 +105,13 @@ fn estimate_writes_rows_and_mae() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "frame,method,speed_m_s,sigma_speed_m_s,vx_m_s,vy_m_s,vz_m_s,heading_rad,n_static,status"
+        "frame,method,speed_m_s,sigma_speed_m_s,vx_m_s,vy_m_s,vz_m_s,heading_rad,n_static,dspeed_dvz,status"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 9);
     for r in &rows {
-        assert_eq!(r.len(), 10, "{r:?}");
-        assert_eq!(r[9], "ok", "{r:?}");
+        assert_eq!(r.len(), 11, "{r:?}");
+        assert_eq!(r[10], "ok", "{r:?}");
         let sigma: f64 = r[3].parse().unwrap();
         assert!(sigma.is_finite() && sigma > 0.0, "{r:?}");
         let s: f64 = r[2].parse().unwrap();
@@ -137,7 +137,7 @@ fn estimate_writes_rows_and_mae() {
             .lines()
             .find(|l| l.contains(&format!(",{m},")))
             .unwrap();
-        assert!(line.contains(&format!(",{m},,,,,,,,no imu data")), "{line}");
+        assert!(line.contains(&format!(",{m},,,,,,,,,no imu data")), "{line}");
     }
     // The paper's single-frame segmentation for radartrack: on this clean scene (three static
     // points, no mover) it finds the same static set, so the same speed in every frame.

@@ -27,8 +27,7 @@ use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 
 /// The CSV header of `estimate`'s output.
-pub const HEADER: &str =
-    "frame,method,speed_m_s,sigma_speed_m_s,vx_m_s,vy_m_s,vz_m_s,heading_rad,n_static,status";
+pub const HEADER: &str = "frame,method,speed_m_s,sigma_speed_m_s,vx_m_s,vy_m_s,vz_m_s,heading_rad,n_static,dspeed_dvz,status";
 
 /// `estimate` arguments.
 #[derive(Args)]
@@ -390,7 +389,7 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
                     let v = e.velocity;
                     writeln!(
                         out_w,
-                        "{},{},{},{:.3e},{},{},{},{},{},ok",
+                        "{},{},{},{:.3e},{},{},{},{},{},{},ok",
                         frame.index,
                         m.method,
                         fixed6(e.speed_m_s),
@@ -399,7 +398,8 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
                         fmt_opt(v.map(|v| v.y_m_s)),
                         fmt_opt(v.and_then(|v| v.z_m_s)),
                         fmt_opt(e.heading_rad),
-                        e.n_static
+                        e.n_static,
+                        fmt_opt(v.and_then(|v| v.speed_vz_gradient())),
                     )
                     .map_err(werr)?;
                     if let Some(t) = truth.as_ref().and_then(|t| t.get(&frame.index)) {
@@ -409,7 +409,7 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
                 }
                 Err(reason) => {
                     let s = reason.to_string().replace(['"', ','], ";");
-                    writeln!(out_w, "{},{},,,,,,,,{s}", frame.index, m.method).map_err(werr)?;
+                    writeln!(out_w, "{},{},,,,,,,,,{s}", frame.index, m.method).map_err(werr)?;
                 }
             }
         }
