@@ -137,7 +137,10 @@ fn estimate_writes_rows_and_mae() {
             .lines()
             .find(|l| l.contains(&format!(",{m},")))
             .unwrap();
-        assert!(line.contains(&format!(",{m},,,,,,,,,no imu data")), "{line}");
+        assert!(
+            line.contains(&format!(",{m},,,,,,,,,no imu data")),
+            "{line}"
+        );
     }
     // The paper's single-frame segmentation for radartrack: on this clean scene (three static
     // points, no mover) it finds the same static set, so the same speed in every frame.
