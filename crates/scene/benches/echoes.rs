@@ -8,7 +8,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use egoradar_scene::Scene;
 use egoradar_signal::EchoSource;
 
-const SCENE: &str = r#"
+/// Both scenes' radar, platform and multipath settings.
+macro_rules! header {
+    () => {
+        r#"
 radar_cfg = "c.cfg"
 duration_s = 1.0
 seed = 1
@@ -18,6 +21,29 @@ heading_deg = 90.0
 speed_m_s = 0.5
 [multipath]
 max_bounces = 0
+"#
+    };
+}
+
+/// Both scenes' movers: a robot car and a walker crossing.
+macro_rules! movers {
+    () => {
+        r#"
+[[movers]]
+kind = "car"
+waypoints_m = [[1.5, 3.5], [-1.5, 3.8]]
+speed_m_s = 0.3
+[[movers]]
+kind = "person"
+waypoints_m = [[-1.2, 6.5], [1.5, 5.0]]
+speed_m_s = 0.9
+"#
+    };
+}
+
+const SCENE: &str = concat!(
+    header!(),
+    r#"
 [[reflectors]]
 kind = "corner"
 position_m = [-0.8, 4.5, 0.25]
@@ -33,22 +59,21 @@ start_m = [-3.0, 8.0]
 end_m = [3.0, 8.0]
 height_m = 1.8
 scatterer_spacing_m = 0.45
-[[movers]]
-kind = "car"
-waypoints_m = [[1.5, 3.5], [-1.5, 3.8]]
-speed_m_s = 0.3
-[[movers]]
-kind = "person"
-waypoints_m = [[-1.2, 6.5], [1.5, 5.0]]
-speed_m_s = 0.9
-"#;
+"#,
+    movers!()
+);
 
-fn bench(c: &mut Criterion) {
-    let cfg = std::fs::read_to_string(concat!(
+/// The paper's radar configuration (scenes/radar/iwr1843_radartrack.cfg).
+fn paper_cfg() -> String {
+    std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../scenes/radar/iwr1843_radartrack.cfg"
     ))
-    .unwrap();
+    .unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let cfg = paper_cfg();
     let scene = Scene::from_toml_str(SCENE, "bench.toml", &|_| Ok(cfg.clone())).unwrap();
     let w = scene.build().unwrap();
     let rc = w.radar_config().clone();
@@ -92,42 +117,24 @@ const DENSE: [(&str, [f64; 3]); 2] = [("1k", [3.0, 1.8, 0.105]), ("10k", [6.0, 3
 
 fn dense_scene([half_m, height_m, spacing_m]: [f64; 3]) -> String {
     format!(
-        r#"
-radar_cfg = "c.cfg"
-duration_s = 1.0
-seed = 1
-[platform]
-kind = "ugv"
-heading_deg = 90.0
-speed_m_s = 0.5
-[multipath]
-max_bounces = 0
+        r#"{}
 [[reflectors]]
 kind = "wall"
 start_m = [-{half_m}, 8.0]
 end_m = [{half_m}, 8.0]
 height_m = {height_m}
 scatterer_spacing_m = {spacing_m}
-[[movers]]
-kind = "car"
-waypoints_m = [[1.5, 3.5], [-1.5, 3.8]]
-speed_m_s = 0.3
-[[movers]]
-kind = "person"
-waypoints_m = [[-1.2, 6.5], [1.5, 5.0]]
-speed_m_s = 0.9
+{}
 [realism.objects]
 enabled = true
-"#
+"#,
+        header!(),
+        movers!()
     )
 }
 
 fn bench_dense(c: &mut Criterion) {
-    let cfg = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/radar/iwr1843_radartrack.cfg"
-    ))
-    .unwrap();
+    let cfg = paper_cfg();
     for (name, spacing) in DENSE {
         let text = dense_scene(spacing);
         let scene = Scene::from_toml_str(&text, "dense.toml", &|_| Ok(cfg.clone())).unwrap();
