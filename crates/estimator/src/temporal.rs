@@ -58,6 +58,22 @@
 //!    single-frame rule counts points), or exactly `unknowns`, all confirmed over the window — the confirmation is then the
 //!    redundant observation, and the fit may be exactly determined
 //!    ([`crate::segment::Segmentation::history_redundant`]).
+//! 7. **Continuation**: the confirmation tests a point's position to its angle noise and a
+//!    4 mrad model error, but the detection of an extended object (a chair, a cabinet's face,
+//!    a wall's specular point among the floor bounce) hops across the object between frames
+//!    as the relative phases of its scatterers turn (glint: metres of tangential position at a
+//!    few metres of range, where the gate allows centimetres), and a CFAR cell flickers, so in a
+//!    furnished room many frames confirm fewer objects than there are unknowns although the
+//!    winning velocity is plainly the world's. Where they are that few, the
+//!    static set is the winner's inliers outside the suspect neighbourhoods when (a) the
+//!    winner lies within the prediction's gate (the last accepted frame of the window: the
+//!    track continues), (b) those inliers are `unknowns + 1` objects or more (the fit keeps its
+//!    redundant point and residual test), and (c) no hypothesis whose inliers are disjoint
+//!    from the winner's has `unknowns + 1` objects (no second world the points could
+//!    describe). Without a prediction — before the first accepted frame, or once no frame of
+//!    the window was accepted — the confirmation alone decides, as in step 6; a wrong group cannot
+//!    start a track here, only continue one the confirmation or the start of the capture
+//!    began.
 //!
 //! Limits: a turn needs [`TURN_FREE_POINTS`] static objects that agree on it, so a single static
 //! object on a turning platform is not confirmed (a gyro would give the turn); a mover that travels parallel to the ego motion with the speed it would
@@ -524,13 +540,41 @@ impl TemporalSegmenter {
         // unconfirmed one is a mover passing through the static Doppler line, a chance
         // agreement of movers' points, or a point too new to judge (it joins once it has been
         // seen over the window).
-        let static_idx: Vec<usize> = best
+        let mut static_idx: Vec<usize> = best
             .inliers
             .iter()
             .zip(&best.confirmed)
             .filter(|&(_, &c)| c || !mature)
             .map(|(&i, _)| i)
             .collect();
+        let objects_of =
+            |idx: &[usize]| support(points, idx, &vec![1; idx.len()], timing.range_bin_m, params);
+        // Step 7, continuation: fewer confirmed objects than unknowns (with as many, step 6's
+        // history redundancy holds), but the winner continues the track
+        // (within the prediction's gate), no disjoint group has a redundant object set of its
+        // own, and its inliers outside the suspect neighbourhoods are a redundant object set:
+        // they are the static set (module docs).
+        let continued = mature && objects_of(&static_idx) < unknowns && {
+            let in_gate = prediction
+                .is_some_and(|(p, gate)| (best.v[0] - p[0]).hypot(best.v[1] - p[1]) <= gate);
+            let rival = || {
+                scored.iter().any(|h| {
+                    !h.inliers.iter().any(|i| best.inliers.contains(i))
+                        && objects_of(&h.inliers) > unknowns
+                })
+            };
+            let clean: Vec<usize> = best
+                .inliers
+                .iter()
+                .copied()
+                .filter(|&i| !suspect[i])
+                .collect();
+            let take = in_gate && objects_of(&clean) > unknowns && !rival();
+            if take {
+                static_idx = clean;
+            }
+            take
+        };
         let mut labels = vec![PointLabel::Excluded; points.len()];
         for &i in &cand {
             labels[i] = PointLabel::Dynamic;
@@ -552,8 +596,9 @@ impl TemporalSegmenter {
             timing.range_bin_m,
             params,
         );
-        // (At maturity every point of the static set is confirmed.)
-        let history_redundant = objects == unknowns && mature;
+        // (At maturity every point of the static set is confirmed, or it is a continuation,
+        // whose set is redundant by itself.)
+        let history_redundant = objects == unknowns && mature && !continued;
         if objects <= unknowns && !history_redundant {
             return Err(if objects < unknowns || n_cand > unknowns {
                 NoEstimate::AllDynamic {

@@ -204,3 +204,54 @@ fn a_mover_on_the_axis_against_one_static_point_is_ambiguous_not_guessed() {
     // And the factory without settings is the temporal segmentation too.
     let _ = make_estimator("radartrack", 1).unwrap();
 }
+
+/// An extended static object: two scatterers of similar strength at one range, `width_m` apart
+/// across the line of sight at azimuth `az_deg` — one range–Doppler cell, whose detected
+/// azimuth hops between the two as their path difference turns their relative phase.
+fn glinting_object(range_m: f64, az_deg: f64, width_m: f64, amp: f64) -> [Target; 2] {
+    let half = (0.5 * width_m / range_m).to_degrees();
+    let mut a = Target::static_at(range_m, az_deg - half, amp);
+    let mut b = Target::static_at(range_m, az_deg + half, 0.8 * amp);
+    a.phase = 0.1;
+    b.phase = 2.0;
+    [a, b]
+}
+
+#[test]
+fn glinting_static_objects_keep_the_track_where_the_confirmation_cannot_follow_them() {
+    // Three pieces of furniture 0.5 m wide (a chair's seat, a cabinet's face) at 4–6 m, and a
+    // car driving away beyond them, far off the static Doppler line. Each object's detection hops across it by
+    // up to its width between frames — beyond the confirmation's position gate at these SNRs,
+    // so few frames confirm three objects. The winning hypothesis continues the last frame's
+    // velocity and no other group of points agrees on another, so the track goes on.
+    let mut targets: Vec<Target> = [(4.2, -28.0), (5.0, 12.0), (5.8, 35.0)]
+        .iter()
+        .flat_map(|&(r, az)| glinting_object(r, az, 0.5, 100.0))
+        .collect();
+    targets.push(mover([0.5, 7.5, 0.0], [0.6, 0.5, 0.0]));
+    let scene = Scene::moving(0.3, 0.0, targets);
+    let out = run(
+        &scene,
+        20,
+        None,
+        &[
+            ("doppler-argmax", MethodSettings::default()),
+            ("radartrack", MethodSettings::default()),
+        ],
+    );
+    let truth = truth_speed(&scene);
+    // doppler-argmax is quantised to the Doppler bin (0.04 m/s here): within half a bin.
+    for (rows, name, tol) in [
+        (&out[0], "doppler-argmax", 0.02),
+        (&out[1], "radartrack", 5e-3),
+    ] {
+        let mut ok = 0;
+        for (f, r) in rows.iter().enumerate() {
+            if let Ok(s) = r {
+                assert!((s - truth).abs() < tol, "{name}, frame {f}: {s} vs {truth}");
+                ok += 1;
+            }
+        }
+        assert!(ok >= 18, "{name}: {ok} of 20 frames: {rows:?}");
+    }
+}
