@@ -322,21 +322,31 @@ pub enum NoEstimate {
         /// Consensus size required.
         needed: usize,
     },
-    /// Two disjoint groups of points are each consistent with one ego velocity and have the
-    /// same support over the last frames (`crate::temporal`): the points cannot say which
-    /// group is the static world.
+    /// Two groups of points are each consistent with one ego velocity, and their supports
+    /// over the last frames cannot say which group is the static world (`crate::temporal`,
+    /// step 4): disjoint groups with the same support (or, before the window can confirm
+    /// anything, within one of it), or overlapping groups with the same support before it can
+    /// confirm anything.
     #[error(
-        "ambiguous: {groups} disjoint groups of points with support {score} each, at {:.3} and {:.3} m/s",
+        "ambiguous: {groups} groups of points, with support {} and {} and {shared} shared, agree on {:.3} m/s at heading {:.1}° and on {:.3} m/s at heading {:.1}°",
+        scores[0],
+        scores[1],
         speeds_m_s[0],
-        speeds_m_s[1]
+        headings_deg[0],
+        speeds_m_s[1],
+        headings_deg[1]
     )]
     Ambiguous {
-        /// Groups tied for the best support.
+        /// Groups that the support cannot tell apart.
         groups: usize,
-        /// Their support (temporal segmentation score).
-        score: usize,
-        /// The speeds the best two groups imply (m/s).
+        /// The best group's and its rival's support (temporal segmentation score).
+        scores: [usize; 2],
+        /// Points the two groups share.
+        shared: usize,
+        /// The speeds the two groups imply (m/s).
         speeds_m_s: [f64; 2],
+        /// The headings the two groups imply (deg from boresight toward +x, radar frame).
+        headings_deg: [f64; 2],
     },
     /// The fitted velocity moves the static points' azimuths unlike the previous frame shows
     /// (a mover in the static set, or a fake exact fit; `crate::tangential`).

@@ -41,7 +41,10 @@
 //!    one more observation of the velocity). The best score wins; more inliers, then the
 //!    nearer to the prediction, break ties. A hypothesis with a *disjoint* inlier set that
 //!    reaches the same score makes the frame [`NoEstimate::Ambiguous`]: the points cannot say
-//!    which group is the world.
+//!    which group is the world. Before the window spans [`TemporalParams::min_confirm_span_s`]
+//!    (no confirmation yet), so does a disjoint one within one point of the score, and an
+//!    overlapping one with the same score whose velocity lies beyond the Doppler gate's width
+//!    from the winner's (the winner's extra inlier may be a chance agreement of movers).
 //! 5. **Suspects**: the points labelled dynamic in an accepted frame are kept for
 //!    [`TemporalParams::suspect_s`]; a later point within reach of one (a mover at
 //!    [`TemporalParams::mover_speed_m_s`] plus the ego speed, for the time since) whose radial
@@ -525,15 +528,33 @@ impl TemporalSegmenter {
         let margin = if mature { 0 } else { 1 };
         // (A single unconfirmed point is no rival by the margin: it is where every frame
         // starts.)
+        // Before then, a tie with a group that shares points with the winner but explains
+        // others, at a velocity beyond the Doppler gate's width from it, is no better decided:
+        // the winner's extra inlier can be a chance agreement of movers' points (measured:
+        // `stress_movers_outnumber` in the lab world, frame 2, 2.09 m/s against 0.25 m/s),
+        // and no confirmation can speak yet.
+        let same_world = tp.gate_sigmas * sigma_m;
         if let Some(rival) = scored.iter().find(|h| {
             let close =
                 h.score == best.score || (h.score + margin >= best.score && h.inliers.len() > 1);
-            close && !h.inliers.iter().any(|i| best.inliers.contains(i))
+            let disjoint = !h.inliers.iter().any(|i| best.inliers.contains(i));
+            let tied_overlap = !mature
+                && h.score == best.score
+                && h.inliers.iter().any(|i| !best.inliers.contains(i))
+                && (h.v[0] - best.v[0]).hypot(h.v[1] - best.v[1]) > same_world;
+            (close && disjoint) || tied_overlap
         }) {
+            let heading = |v: [f64; 2]| v[0].atan2(v[1]).to_degrees();
             return Err(NoEstimate::Ambiguous {
                 groups: 2,
-                score: best.score,
+                scores: [best.score, rival.score],
+                shared: rival
+                    .inliers
+                    .iter()
+                    .filter(|i| best.inliers.contains(i))
+                    .count(),
                 speeds_m_s: [best.v[0].hypot(best.v[1]), rival.v[0].hypot(rival.v[1])],
+                headings_deg: [heading(best.v), heading(rival.v)],
             });
         }
         // Step 6: once the window is long enough, the static set is the confirmed inliers: an
