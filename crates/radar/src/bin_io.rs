@@ -262,10 +262,32 @@ impl BinLayout {
     /// Decode one frame's bytes (`bytes.len()` must be [`Self::bytes_per_frame`]);
     /// `base_offset` is the stream offset of `bytes[0]`, for error messages.
     pub fn decode(&self, bytes: &[u8], index: u64, base_offset: u64) -> Result<AdcFrame, BinError> {
+        let mut frame = AdcFrame {
+            index,
+            shape: self.shape,
+            data: Vec::new(),
+        };
+        self.decode_into(bytes, index, base_offset, &mut frame)?;
+        Ok(frame)
+    }
+
+    /// [`Self::decode`] into `frame`, reusing its sample buffer (a reader decoding frame after
+    /// frame then neither allocates nor zeroes 8 bytes per sample each time). On an error
+    /// `frame`'s samples are unspecified.
+    pub fn decode_into(
+        &self,
+        bytes: &[u8],
+        index: u64,
+        base_offset: u64,
+        frame: &mut AdcFrame,
+    ) -> Result<(), BinError> {
         debug_assert_eq!(bytes.len(), self.bytes_per_frame());
         let (min, max) = (self.bits.min_count(), self.bits.max_count());
         let n = self.shape.len();
-        let mut data = vec![Complex32::new(0.0, 0.0); n];
+        frame.index = index;
+        frame.shape = self.shape;
+        let data = &mut frame.data;
+        data.resize(n, Complex32::new(0.0, 0.0));
         // One pass: convert every word and fold the range check into a flag (no per-word
         // closure or branch); the error path below rescans in byte order for the first bad word.
         let word = |c: &[u8], i: usize| i16::from_le_bytes([c[2 * i], c[2 * i + 1]]);
@@ -320,11 +342,7 @@ impl BinLayout {
                 }
             }
         }
-        Ok(AdcFrame {
-            index,
-            shape: self.shape,
-            data,
-        })
+        Ok(())
     }
 
     /// Encode one frame into `out` (cleared first). Refuses non-integer or out-of-range
@@ -483,9 +501,18 @@ pub struct BinReader<R: Read> {
     offset_binary: bool,
     partial: Option<PartialFrame>,
     check: Option<OffsetBinaryCheck>,
+    /// The sample buffer of a frame handed back ([`BinReader::recycle`]), which the next
+    /// frame reuses (empty: none).
+    spare: Vec<Complex32>,
 }
 
 impl<R: Read> BinReader<R> {
+    /// Hand a frame this reader gave out back to it: the next frame is decoded into its
+    /// buffer instead of a new one (`egoradar estimate` reads a capture this way).
+    pub fn recycle(&mut self, frame: AdcFrame) {
+        self.spare = frame.data;
+    }
+
     /// Read frames of `cfg`'s layout from any byte stream (no up-front length check).
     pub fn new(r: R, cfg: &RadarConfig) -> Result<Self, BinError> {
         Ok(Self::with_layout(r, BinLayout::from_cfg(cfg)?))
@@ -505,6 +532,7 @@ impl<R: Read> BinReader<R> {
             offset_binary: false,
             partial: None,
             check: None,
+            spare: Vec::new(),
         }
     }
 
@@ -597,7 +625,15 @@ impl<R: Read> BinReader<R> {
         } else if self.check.is_none() {
             self.check = Some(OffsetBinaryCheck::of(&self.buf, self.layout.bits));
         }
-        let r = self.layout.decode(&self.buf, self.next_index, self.offset);
+        let mut frame = AdcFrame {
+            index: self.next_index,
+            shape: self.layout.shape,
+            data: std::mem::take(&mut self.spare),
+        };
+        let r = self
+            .layout
+            .decode_into(&self.buf, self.next_index, self.offset, &mut frame)
+            .map(|()| frame);
         if r.is_err() {
             self.done = true;
         }

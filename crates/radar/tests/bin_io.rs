@@ -228,6 +228,39 @@ fn truncated_stream_yields_whole_frames_then_warns_or_errs_when_strict() {
 }
 
 #[test]
+fn a_recycled_frame_buffer_gives_the_same_frames() {
+    // `estimate` hands each frame back for the next one's buffer; the frames must be those of
+    // a reader that allocates each anew, whatever the handed-back frame held (here another
+    // capture's frame of another shape, and one of the same shape with other samples).
+    let cfg = tiny_cfg(2, 1, 1, 0b0101, 8, 2, 2, 0);
+    let sh = FrameShape::from(&cfg);
+    let frames: Vec<AdcFrame> = (0..3)
+        .map(|k| {
+            let vals: Vec<(i32, i32)> = (0..sh.len() as i32)
+                .map(|i| (i - 7 * k, 3 * i + k))
+                .collect();
+            frame_from(&cfg, k as u64, &vals)
+        })
+        .collect();
+    let bytes = write_all(&cfg, &frames);
+    let mut r = BinReader::new(Cursor::new(&bytes), &cfg).unwrap();
+    let other = tiny_cfg(1, 1, 1, 0b0001, 4, 1, 1, 0);
+    r.recycle(frame_from(&other, 9, &[(5, 5); 64]));
+    let mut got = Vec::new();
+    while let Some(f) = r.next() {
+        let f = f.unwrap();
+        got.push(f.clone());
+        let mut garbage = f;
+        garbage
+            .data
+            .iter_mut()
+            .for_each(|d| *d = Complex32::new(1234.0, -1234.0));
+        r.recycle(garbage);
+    }
+    assert_eq!(got, frames);
+}
+
+#[test]
 fn open_checks_the_size_up_front() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = tiny_cfg(2, 1, 0, 0b1111, 4, 1, 3, 2);

@@ -194,6 +194,13 @@ impl Frames {
         }
     }
 
+    /// Hand a frame back for the next one's buffer (a `.bin` reader reuses it).
+    fn recycle(&mut self, frame: AdcFrame) {
+        if let Frames::Bin { reader, .. } = self {
+            reader.recycle(frame);
+        }
+    }
+
     /// The one warning about a last frame cut short, if there was one.
     fn cut_short(&self) -> Option<String> {
         match self {
@@ -428,6 +435,7 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
             )
             .with_context(|| format!("--rerun: frame {}", frame.index))?;
         }
+        frames.recycle(frame);
     }
     if frames_read == 0 {
         // A .bin's size says why (shorter than one frame); a packet log's would not.
