@@ -268,7 +268,7 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
             ),
             (
                 "report.md",
-                "4ae149074683dc54a9f2caa5f11f5c953599d882aba5a4905e3a37aa1bd760f7",
+                "4a06f5382676555780884e9f3bcc94bd35207d8a3e0b2a132d9d8bf5e78ba4ff",
             ),
             (
                 "run.json",

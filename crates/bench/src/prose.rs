@@ -136,8 +136,10 @@ pub(crate) fn methods_section(methods: &[String]) -> String {
             "\nStatic points: `radartrack`, `doppler-argmax`, `doppler-interp` and `doppler-lsq` label them with the temporal \
              segmentation — hypotheses from every minimal subset, inliers counted once per object, and a static point confirmed \
              only where its position in the frames of the last 0.5 s moved as the ego motion predicts (docs/PHYSICS.md §5). \
-             Exactly as many confirmed objects as unknowns is accepted, the history being the redundant check; two disjoint \
-             groups with the same support are reported `ambiguous`, never guessed. With `--paper-segmentation` (stated above when \
+             Exactly as many confirmed objects as unknowns is accepted, the history being the redundant check; where glint \
+             leaves too few confirmed, a track continues only within the last accepted velocity's gate and with no rival \
+             group. Two disjoint groups with the same support, or in the first 0.25 s two overlapping ones, are reported \
+             `ambiguous`, never guessed. With `--paper-segmentation` (stated above when \
              used) `radartrack` segments each frame alone, as the paper does.\n",
         );
     }

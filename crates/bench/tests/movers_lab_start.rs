@@ -3,7 +3,9 @@
 //! of `stress_movers_outnumber` (one corner, two cars, two people) held two groups of points
 //! with the same support that shared a point: the one with an extra inlier — a chance
 //! agreement of movers' points — won, and `doppler-argmax` returned 2.09 m/s against
-//! 0.25 m/s as "ok". Such a tie is now `Ambiguous` (docs/PHYSICS.md §5, score).
+//! 0.25 m/s as "ok" — before the window spans 0.25 s, when the confirmation counts in the score
+//! but does not yet decide the static set. Such a tie is now `Ambiguous` (docs/PHYSICS.md §5,
+//! score).
 
 use egoradar_bench::{RunOptions, embedded_suite, run_scene};
 use egoradar_estimator::NoEstimate;
@@ -19,7 +21,7 @@ fn a_tie_between_overlapping_groups_before_any_confirmation_is_ambiguous_not_gue
     let methods = ["doppler-argmax", "doppler-interp", "radartrack"];
     let opts = RunOptions {
         methods: methods.iter().map(|m| m.to_string()).collect(),
-        // The window matures (0.25 s) at the fourth frame.
+        // The window spans 0.25 s from the fourth frame on (10 frames/s).
         max_frames: Some(4),
         ..Default::default()
     };

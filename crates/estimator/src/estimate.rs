@@ -324,11 +324,11 @@ pub enum NoEstimate {
     },
     /// Two groups of points are each consistent with one ego velocity, and their supports
     /// over the last frames cannot say which group is the static world (`crate::temporal`,
-    /// step 4): disjoint groups with the same support (or, before the window can confirm
-    /// anything, within one of it), or overlapping groups with the same support before it can
-    /// confirm anything.
+    /// step 4): disjoint groups with the same support (or, before the confirmation decides
+    /// the static set, within one of it), or, before then, overlapping groups with the same
+    /// support that predict radial velocities differently beyond the Doppler gate.
     #[error(
-        "ambiguous: {groups} groups of points, with support {} and {} and {shared} shared, agree on {:.3} m/s at heading {:.1}° and on {:.3} m/s at heading {:.1}°",
+        "ambiguous: {groups} groups of points (support {} and {}, {shared} point(s) shared) agree on {:.3} m/s at heading {:.1}° and on {:.3} m/s at heading {:.1}°",
         scores[0],
         scores[1],
         speeds_m_s[0],
@@ -343,9 +343,10 @@ pub enum NoEstimate {
         scores: [usize; 2],
         /// Points the two groups share.
         shared: usize,
-        /// The speeds the two groups imply (m/s).
+        /// The speeds the two groups imply (m/s; ≥ 0, or signed along a prior's heading).
         speeds_m_s: [f64; 2],
-        /// The headings the two groups imply (deg from boresight toward +x, radar frame).
+        /// The headings the two groups imply (deg from boresight toward +x, radar frame; a
+        /// prior's heading where one is given).
         headings_deg: [f64; 2],
     },
     /// The fitted velocity moves the static points' azimuths unlike the previous frame shows

@@ -42,9 +42,10 @@
 //!    nearer to the prediction, break ties. A hypothesis with a *disjoint* inlier set that
 //!    reaches the same score makes the frame [`NoEstimate::Ambiguous`]: the points cannot say
 //!    which group is the world. Before the window spans [`TemporalParams::min_confirm_span_s`]
-//!    (no confirmation yet), so does a disjoint one within one point of the score, and an
-//!    overlapping one with the same score whose velocity lies beyond the Doppler gate's width
-//!    from the winner's (the winner's extra inlier may be a chance agreement of movers).
+//!    (the confirmation counts in the score but does not yet decide the static set), so does
+//!    a disjoint one within one point of the score, and an overlapping one with the same score
+//!    that predicts some of the two groups' radial velocities differently by more than the
+//!    Doppler gate's width (the winner's extra inlier may be a chance agreement of movers).
 //! 5. **Suspects**: the points labelled dynamic in an accepted frame are kept for
 //!    [`TemporalParams::suspect_s`]; a later point within reach of one (a mover at
 //!    [`TemporalParams::mover_speed_m_s`] plus the ego speed, for the time since) whose radial
@@ -521,19 +522,26 @@ impl TemporalSegmenter {
                 needed: unknowns + 1,
             }));
         };
-        // Step 4: a disjoint group with the same support — or, before the window can confirm
-        // anything, with support within one point of it (nothing but the count speaks then).
+        // Step 4: a disjoint group with the same support — or, before the confirmation decides
+        // the static set (the window shorter than `min_confirm_span_s`), with support within one
+        // point of it (little but the count speaks then).
         let span = self.history.front().map(|r| t_s - r.t_s).unwrap_or(0.0);
         let mature = span >= tp.min_confirm_span_s;
         let margin = if mature { 0 } else { 1 };
         // (A single unconfirmed point is no rival by the margin: it is where every frame
         // starts.)
         // Before then, a tie with a group that shares points with the winner but explains
-        // others, at a velocity beyond the Doppler gate's width from it, is no better decided:
-        // the winner's extra inlier can be a chance agreement of movers' points (measured:
-        // `stress_movers_outnumber` in the lab world, frame 2, 2.09 m/s against 0.25 m/s),
-        // and no confirmation can speak yet.
+        // others, and predicts some of their radial velocities differently by more than the
+        // Doppler gate's width, is no better decided: the winner's extra inlier can be a
+        // chance agreement of movers' points (measured: `stress_movers_outnumber` in the lab
+        // world, frame 2, 2.09 m/s against 0.25 m/s), and the confirmation does not decide yet.
         let same_world = tp.gate_sigmas * sigma_m;
+        let radial_spread = |a: [f64; 2], b: [f64; 2], idx: &[usize]| {
+            let d = [a[0] - b[0], a[1] - b[1]];
+            idx.iter()
+                .map(|&i| (u[i][0] * d[0] + u[i][1] * d[1]).abs())
+                .fold(0.0f64, f64::max)
+        };
         if let Some(rival) = scored.iter().find(|h| {
             let close =
                 h.score == best.score || (h.score + margin >= best.score && h.inliers.len() > 1);
@@ -541,10 +549,21 @@ impl TemporalSegmenter {
             let tied_overlap = !mature
                 && h.score == best.score
                 && h.inliers.iter().any(|i| !best.inliers.contains(i))
-                && (h.v[0] - best.v[0]).hypot(h.v[1] - best.v[1]) > same_world;
+                && radial_spread(h.v, best.v, &h.inliers).max(radial_spread(
+                    h.v,
+                    best.v,
+                    &best.inliers,
+                )) > same_world;
             (close && disjoint) || tied_overlap
         }) {
-            let heading = |v: [f64; 2]| v[0].atan2(v[1]).to_degrees();
+            // The segmentation's convention: heading α with speed ≥ 0, or the prior's α with a
+            // signed speed.
+            let heading_speed = |v: [f64; 2]| match alpha {
+                Some(a) => (a.to_degrees(), v[0] * a.sin() + v[1] * a.cos()),
+                None => (v[0].atan2(v[1]).to_degrees(), v[0].hypot(v[1])),
+            };
+            let (hb, sb) = heading_speed(best.v);
+            let (hr, sr) = heading_speed(rival.v);
             return Err(NoEstimate::Ambiguous {
                 groups: 2,
                 scores: [best.score, rival.score],
@@ -553,8 +572,8 @@ impl TemporalSegmenter {
                     .iter()
                     .filter(|i| best.inliers.contains(i))
                     .count(),
-                speeds_m_s: [best.v[0].hypot(best.v[1]), rival.v[0].hypot(rival.v[1])],
-                headings_deg: [heading(best.v), heading(rival.v)],
+                speeds_m_s: [sb, sr],
+                headings_deg: [hb, hr],
             });
         }
         // Step 6: once the window is long enough, the static set is the confirmed inliers: an
@@ -575,7 +594,7 @@ impl TemporalSegmenter {
         // (within the prediction's gate), no disjoint group has a redundant object set of its
         // own, and its inliers outside the suspect neighbourhoods are a redundant object set:
         // they are the static set (module docs).
-        let continued = mature && objects_of(&static_idx) < unknowns && {
+        if mature && objects_of(&static_idx) < unknowns {
             let in_gate = prediction
                 .is_some_and(|(p, gate)| (best.v[0] - p[0]).hypot(best.v[1] - p[1]) <= gate);
             let rival = || {
@@ -590,12 +609,10 @@ impl TemporalSegmenter {
                 .copied()
                 .filter(|&i| !suspect[i])
                 .collect();
-            let take = in_gate && objects_of(&clean) > unknowns && !rival();
-            if take {
+            if in_gate && objects_of(&clean) > unknowns && !rival() {
                 static_idx = clean;
             }
-            take
-        };
+        }
         let mut labels = vec![PointLabel::Excluded; points.len()];
         for &i in &cand {
             labels[i] = PointLabel::Dynamic;
@@ -617,9 +634,9 @@ impl TemporalSegmenter {
             timing.range_bin_m,
             params,
         );
-        // (At maturity every point of the static set is confirmed, or it is a continuation,
-        // whose set is redundant by itself.)
-        let history_redundant = objects == unknowns && mature && !continued;
+        // (At maturity every point of the static set is confirmed; a continuation's set has
+        // more objects than unknowns, so it never needs this.)
+        let history_redundant = objects == unknowns && mature;
         if objects <= unknowns && !history_redundant {
             return Err(if objects < unknowns || n_cand > unknowns {
                 NoEstimate::AllDynamic {

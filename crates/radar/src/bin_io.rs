@@ -281,7 +281,12 @@ impl BinLayout {
         base_offset: u64,
         frame: &mut AdcFrame,
     ) -> Result<(), BinError> {
-        debug_assert_eq!(bytes.len(), self.bytes_per_frame());
+        // A hard check: a short slice would leave the reused buffer's tail from the last frame.
+        assert_eq!(
+            bytes.len(),
+            self.bytes_per_frame(),
+            "decode_into: one frame's bytes"
+        );
         let (min, max) = (self.bits.min_count(), self.bits.max_count());
         let n = self.shape.len();
         frame.index = index;
