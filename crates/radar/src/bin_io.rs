@@ -261,6 +261,10 @@ impl BinLayout {
 
     /// Decode one frame's bytes (`bytes.len()` must be [`Self::bytes_per_frame`]);
     /// `base_offset` is the stream offset of `bytes[0]`, for error messages.
+    ///
+    /// # Panics
+    /// If `bytes` is not one frame long (every reader in this crate hands over whole frames;
+    /// a stream cut short is [`BinError::Truncated`] before it gets here).
     pub fn decode(&self, bytes: &[u8], index: u64, base_offset: u64) -> Result<AdcFrame, BinError> {
         let mut frame = AdcFrame {
             index,
@@ -274,6 +278,9 @@ impl BinLayout {
     /// [`Self::decode`] into `frame`, reusing its sample buffer (a reader decoding frame after
     /// frame then neither allocates nor zeroes 8 bytes per sample each time). On an error
     /// `frame`'s samples are unspecified.
+    ///
+    /// # Panics
+    /// As [`Self::decode`].
     pub fn decode_into(
         &self,
         bytes: &[u8],
