@@ -19,7 +19,7 @@
 //! (±20 ms for the paper config: 5 mm of travel at 0.25 m/s); no path length is approximated.
 
 use crate::kin::BodyState;
-use crate::objects::{Plane, mover_states, scatterer_kinematics, scatterer_pose_with};
+use crate::objects::{Plane, mover_states, scatterer_pose_with};
 use crate::world::SimWorld;
 use egoradar_signal::{Echo, EchoSource, PathLength, fires};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -258,9 +258,9 @@ impl SimWorld {
         let g = self.geometry_at(t_s);
         let np = self.objs.planes.len() as u16;
         let mut out = Vec::new();
+        let states = mover_states(&self.objs.movers, t_s);
         for (i, s) in self.objs.scatterers.iter().enumerate() {
-            let (k, _) = scatterer_kinematics(s, &self.objs.movers, t_s);
-            let q = k[0];
+            let q = scatterer_pose_with(s, &states, t_s).0;
             let max_b = s
                 .max_bounces
                 .map_or(self.max_bounces, |b| b.min(self.max_bounces));
@@ -649,7 +649,7 @@ impl SimWorld {
                     rx: lrx,
                 } => {
                     let s = &self.objs.scatterers[scat as usize];
-                    let q = scatterer_kinematics(s, &self.objs.movers, t_s).0[0];
+                    let q = scatterer_pose_with(s, &states, t_s).0;
                     leg_polyline(planes, &origin, &q, &ltx)
                         .zip(leg_polyline(planes, &origin, &q, &lrx))
                 }
