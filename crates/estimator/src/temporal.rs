@@ -627,13 +627,7 @@ impl TemporalSegmenter {
         }
         // Redundancy counts objects, not points: a point's elevation twin or a second corner of
         // one box adds no independent direction.
-        let objects = support(
-            points,
-            &static_idx,
-            &vec![1; static_idx.len()],
-            timing.range_bin_m,
-            params,
-        );
+        let objects = objects_of(&static_idx);
         // (At maturity every point of the static set is confirmed; a continuation's set has
         // more objects than unknowns, so it never needs this.)
         let history_redundant = objects == unknowns && mature;
