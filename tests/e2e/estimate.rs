@@ -23,6 +23,11 @@ fn egoradar(args: &[&str]) -> Output {
 
 /// Write a 3-frame capture of a radar at 0.5 m/s along boresight among three static points.
 fn capture(dir: &Path) -> f64 {
+    capture_frames(dir, 3)
+}
+
+/// [`capture`] with `frames` frames.
+fn capture_frames(dir: &Path, frames: u64) -> f64 {
     let cfg: RadarConfig = CFG.parse().unwrap();
     std::fs::write(dir.join("radar.cfg"), CFG).unwrap();
     let geo = ArrayGeometry::iwr1843boost();
@@ -48,7 +53,7 @@ fn capture(dir: &Path) -> f64 {
     let mut w = BinWriter::new(std::io::BufWriter::new(f), &cfg).unwrap();
     let mut frame = AdcFrame::zeros(0, FrameShape::from(&cfg));
     let mut truth = format!("{}\n", egoradar_bench::TRUTH_CSV_HEADER);
-    for i in 0..3u64 {
+    for i in 0..frames {
         frame.index = i;
         syn.synthesize_frame(i, &src, 1, &mut frame).unwrap();
         w.write_frame(&frame).unwrap();
@@ -228,4 +233,77 @@ fn estimate_bad_input_is_one_line_exit_2() {
     let bytes = std::fs::read(&bin).unwrap();
     std::fs::write(&bin, &bytes[..bytes.len() - 6]).unwrap();
     check(egoradar(&["estimate", d, "--strict"]), "adc_data.bin");
+}
+
+/// The capture is read one frame ahead on a second thread (`ReadAhead` in the CLI): rows come
+/// in frame order, a write error while the reader waits for a buffer ends the command instead
+/// of hanging it, and a truncated capture under `--strict` (refused by its length before any
+/// frame) leaves no `--out` behind.
+#[test]
+fn estimate_reads_ahead_in_order_and_stops_cleanly() {
+    let tmp = tempfile::tempdir().unwrap();
+    capture_frames(tmp.path(), 16);
+    let d = tmp.path().to_str().unwrap();
+    let out = egoradar(&["estimate", d, "--method", "doppler-interp,kellner"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let frames: Vec<u64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    let want: Vec<u64> = (0..16u64).flat_map(|f| [f, f]).collect();
+    assert_eq!(frames, want);
+
+    // /dev/full takes writes until the buffer is flushed, then fails with ENOSPC: 16 frames of
+    // every method are ≈ 12 kB of rows, past the 8 kB output buffer, so the error comes while
+    // frames are still being read.
+    if Path::new("/dev/full").exists() {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_egoradar"))
+            .args(["estimate", d, "--method", "all", "--out", "/dev/full"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let t0 = std::time::Instant::now();
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break s;
+            }
+            if t0.elapsed() > std::time::Duration::from_secs(120) {
+                child.kill().unwrap();
+                panic!("estimate --out /dev/full did not end within 120 s");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        assert!(!status.success());
+        assert!(err.contains("/dev/full"), "{err}");
+    }
+
+    let bin = tmp.path().join("adc_data.bin");
+    let bytes = std::fs::read(&bin).unwrap();
+    std::fs::write(&bin, &bytes[..bytes.len() - 6]).unwrap();
+    let dest = tmp.path().join("rows.csv");
+    let out = egoradar(&[
+        "estimate",
+        d,
+        "--strict",
+        "--method",
+        "doppler-interp",
+        "--out",
+        dest.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("adc_data.bin") && err.contains("15 frames and 393210 bytes left over"),
+        "{err}"
+    );
+    assert!(!dest.exists());
 }

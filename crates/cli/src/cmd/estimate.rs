@@ -25,6 +25,8 @@ use egoradar_radar::{
 use std::collections::BTreeMap;
 use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, Sender, channel, sync_channel};
+use std::thread::JoinHandle;
 
 /// The CSV header of `estimate`'s output.
 pub const HEADER: &str = "frame,method,speed_m_s,sigma_speed_m_s,vx_m_s,vy_m_s,vz_m_s,heading_rad,n_static,dspeed_dvz,status";
@@ -217,6 +219,116 @@ impl Frames {
     }
 }
 
+/// The capture read and decoded one frame ahead on a thread of its own, while the estimators
+/// work on the frame before (`docs/PERFORMANCE.md`, "`estimate` end to end, Stop 20"). Frames
+/// come out in order and an error in its place, after the frames before it; the reader stops
+/// at the first error. A frame handed back ([`ReadAhead::recycle`]) lends its buffer to a later
+/// frame, so at most three frames exist: one being estimated, one queued, one being decoded.
+/// On one core (the process's CPU affinity, `available_parallelism`) the frames are read in
+/// line instead: there the hand-over between two threads costs more than it saves.
+struct ReadAhead {
+    inline: Option<(Frames, RadarConfig)>,
+    rx: Option<Receiver<anyhow::Result<AdcFrame>>>,
+    back: Option<Sender<AdcFrame>>,
+    handle: Option<JoinHandle<Frames>>,
+}
+
+impl ReadAhead {
+    fn start(mut frames: Frames, cfg: RadarConfig) -> anyhow::Result<Self> {
+        if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
+            return Ok(ReadAhead {
+                inline: Some((frames, cfg)),
+                rx: None,
+                back: None,
+                handle: None,
+            });
+        }
+        let (tx, rx) = sync_channel(1);
+        let (back, back_rx) = channel::<AdcFrame>();
+        let handle = std::thread::Builder::new()
+            .name("estimate-reader".into())
+            .spawn(move || {
+                // Frames sent and not yet handed back: the one queued and the one estimated.
+                let mut out = 0usize;
+                loop {
+                    // With two out, wait for one back rather than decode into fresh memory.
+                    let back = if out >= 2 {
+                        back_rx.recv().ok()
+                    } else {
+                        back_rx.try_recv().ok()
+                    };
+                    if let Some(b) = back {
+                        out -= 1;
+                        frames.recycle(b);
+                    } else if out >= 2 {
+                        break; // the estimating side has stopped
+                    }
+                    let Some(r) = frames.next_frame(&cfg) else {
+                        break;
+                    };
+                    let stop = r.is_err();
+                    out += usize::from(r.is_ok());
+                    // A closed channel: the estimating side has stopped (an error of its own).
+                    if tx.send(r).is_err() || stop {
+                        break;
+                    }
+                }
+                frames
+            })
+            .context("starting the capture reader thread")?;
+        Ok(ReadAhead {
+            inline: None,
+            rx: Some(rx),
+            back: Some(back),
+            handle: Some(handle),
+        })
+    }
+
+    /// The next frame, or `None` at the end of the capture.
+    fn next_frame(&mut self) -> Option<anyhow::Result<AdcFrame>> {
+        if let Some((frames, cfg)) = &mut self.inline {
+            return frames.next_frame(cfg);
+        }
+        self.rx.as_ref()?.recv().ok()
+    }
+
+    /// Hand a frame back for a later frame's buffer.
+    fn recycle(&mut self, frame: AdcFrame) {
+        if let Some((frames, _)) = &mut self.inline {
+            return frames.recycle(frame);
+        }
+        // The reader may have finished already; the buffer is then simply dropped.
+        if let Some(b) = &self.back {
+            let _ = b.send(frame);
+        }
+    }
+
+    /// Wait for the reader to end and take its frame source back (for `cut_short`). A panic on
+    /// the reader thread is resumed here.
+    fn finish(mut self) -> Frames {
+        if let Some((frames, _)) = self.inline.take() {
+            return frames;
+        }
+        self.rx = None;
+        self.back = None;
+        let h = self.handle.take().expect("finish is called once");
+        h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
+    }
+}
+
+impl Drop for ReadAhead {
+    /// On an early return: close both channels (the reader's next send or wait fails and it
+    /// ends), then wait for it, so no thread outlives the command.
+    fn drop(&mut self) {
+        // Both channels: the reader may be waiting to send a frame or for a buffer back.
+        self.rx = None;
+        self.back = None;
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
 /// Run `estimate`.
 pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     let packet_input = a.packets.input();
@@ -262,7 +374,7 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
         None => Vec::new(),
     };
     let truth = side("truth.csv").map(|p| read_truth(&p)).transpose()?;
-    let mut frames = match &packet_input {
+    let frames = match &packet_input {
         Some(input) => Frames::Packets {
             frames: Box::new(open_frames(input, &cfg, 2)?),
             layout: BinLayout::from_cfg(&cfg).map_err(bad_input)?,
@@ -377,7 +489,8 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     let mut err: Vec<(f64, usize, usize)> = vec![(0.0, 0, 0); methods.len()];
     // The frames read, against truth.csv's rows at the end.
     let mut seen = std::collections::BTreeSet::new();
-    while let Some(frame) = frames.next_frame(&cfg) {
+    let mut frames = ReadAhead::start(frames, cfg.clone())?;
+    while let Some(frame) = frames.next_frame() {
         let frame = frame?;
         seen.insert(frame.index);
         if frames_read == 0 {
@@ -452,6 +565,7 @@ pub fn run(a: EstimateArgs) -> anyhow::Result<()> {
     }
     out_w.flush().map_err(werr)?;
     drop(out_w);
+    let frames = frames.finish();
     if let Some(w) = frames.cut_short() {
         eprintln!("warning: {w}");
     }
