@@ -88,7 +88,7 @@ def test_bad_arguments():
         egoradar.estimate(sim.adc, sim.cfg, methods=["nope"])
     with pytest.raises(egoradar.InputError, match=r"adc: shape \[1, 182, 3, 4, 255\]"):
         egoradar.estimate(sim.adc[..., :255], sim.cfg)
-    with pytest.raises(egoradar.InputError, match="cfar: unknown 'xx'"):
+    with pytest.raises(egoradar.InputError, match="cfar: unknown 'xx' \\(known: ca, os, caso, doppler\\)"):
         egoradar.estimate(sim.adc, sim.cfg, cfar="xx")
     with pytest.raises(egoradar.InputError, match="heading_prior_deg: NaN is not finite"):
         egoradar.estimate(sim.adc, sim.cfg, heading_prior_deg=float("nan"))
@@ -116,3 +116,12 @@ def test_bad_arguments():
     bad_imu["az_m_s2"][3] = np.nan
     with pytest.raises(egoradar.InputError, match="imu: sample 3: az_m_s2"):
         egoradar.estimate(sim.adc, sim.cfg, methods="imu", imu=bad_imu)
+
+
+def test_every_detector_name_runs():
+    # The CLI's --cfar names (ca, os, caso, doppler) are the package's too; on the sub-Doppler
+    # UGV run (three corners) each gives the frame an estimate.
+    sim = egoradar.Scene.from_file(SCENES / "speed_ugv_0p015.toml").simulate(frames=1, seed=5)
+    for name in ["ca", "os", "caso", "doppler"]:
+        est = egoradar.estimate(sim.adc, sim.cfg, methods="doppler-interp", cfar=name)
+        assert est[0]["status"] == "ok", (name, est[0]["status"])

@@ -90,13 +90,20 @@ impl std::fmt::Debug for InProcess {
 /// The status of a frame on which an in-process method gave no estimate.
 pub(crate) const IN_PROCESS_NO_ESTIMATE: &str = "in-process: no estimate for this frame";
 
-/// A short name of a CFAR detector for reports: `CA-CFAR` or `OS-CFAR (rank 0.75)`.
-pub fn detector_name(kind: &egoradar_estimator::CfarKind) -> String {
-    match kind {
-        egoradar_estimator::CfarKind::CellAveraging => "CA-CFAR".into(),
+/// A short name of a CFAR detector for reports: `CA-CFAR`, `OS-CFAR (rank 0.75)`,
+/// `CA-CFAR (smallest-of along range)` or `CA-CFAR along Doppler (noise floor along range)`.
+pub fn detector_name(p: &egoradar_estimator::CfarParams) -> String {
+    use egoradar_estimator::RangeTest;
+    let kind = match p.kind {
+        egoradar_estimator::CfarKind::CellAveraging => "CA-CFAR".to_string(),
         egoradar_estimator::CfarKind::OrderedStatistic { rank_fraction } => {
             format!("OS-CFAR (rank {rank_fraction})")
         }
+    };
+    match p.range_test {
+        RangeTest::Both => kind,
+        RangeTest::SmallestOf => format!("{kind} (smallest-of along range)"),
+        RangeTest::Off => format!("{kind} along Doppler (noise floor along range)"),
     }
 }
 

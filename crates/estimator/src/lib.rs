@@ -35,7 +35,7 @@ pub use fit::{FitOptions, VelocityFit, fit_velocity};
 pub use freq::TimedSample;
 pub use frontend::{
     AngleEstimate, ArrayLayout, CfarKind, CfarParams, FrontEnd, FrontEndConfig, FrontEndProduct,
-    Point, Refined, RowChannel, Timing, Window,
+    Point, RangeTest, Refined, RowChannel, Timing, Window,
 };
 pub use methods::imu::{ImuInit, ImuIntegration};
 pub use methods::radar_inertial::{RadarInertial, RadarInertialParams};

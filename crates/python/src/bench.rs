@@ -193,7 +193,7 @@ pub(crate) fn bench<'py>(
         seed,
         max_frames: frames,
         methods: all_methods,
-        detector: detector_name(&fe.cfar.kind),
+        detector: detector_name(&fe.cfar),
         shard: None,
         prior: None,
         segmentation: None,

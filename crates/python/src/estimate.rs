@@ -12,13 +12,19 @@ use egoradar_radar::{AdcFrame, FrameShape, ImuSample, RadarConfig};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
-/// The front end's detector by its CLI name (`--cfar ca|os`).
+/// The front end's detector by its CLI name (`--cfar ca|os|caso|doppler`).
 pub(crate) fn front_end(cfar: &str) -> PyResult<FrontEndConfig> {
-    use egoradar_estimator::CfarKind;
-    let mut fe = FrontEndConfig::default();
-    fe.cfar.kind = CfarKind::from_name(cfar)
-        .ok_or_else(|| input(format!("cfar: unknown '{cfar}' (known: ca, os)")))?;
-    Ok(fe)
+    use egoradar_estimator::CfarParams;
+    let p = CfarParams::named(cfar).ok_or_else(|| {
+        input(format!(
+            "cfar: unknown '{cfar}' (known: {})",
+            CfarParams::NAMES.join(", ")
+        ))
+    })?;
+    Ok(FrontEndConfig {
+        cfar: p,
+        ..FrontEndConfig::default()
+    })
 }
 
 /// `"all"`, one name, or a list of names, checked against the registry (duplicates dropped).

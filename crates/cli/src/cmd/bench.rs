@@ -268,7 +268,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         seed: r.seed,
         max_frames: r.frames,
         methods: all_methods.clone(),
-        detector: egoradar_bench::detector_name(&r.cfar.front_end().cfar.kind),
+        detector: egoradar_bench::detector_name(&r.cfar.front_end().cfar),
         shard: shard_spec,
         prior: (r.prior == PriorArg::Platform)
             .then(|| egoradar_bench::PLATFORM_PRIOR_TEXT.to_string()),

@@ -16,7 +16,7 @@ pub mod view;
 /// minute on two cores); 1024 is above any one node's cores.
 pub const MAX_JOBS: u64 = 1024;
 
-use egoradar_estimator::{CfarKind, FrontEndConfig};
+use egoradar_estimator::{CfarParams, FrontEndConfig};
 
 /// `--realism`: the realism profile every scene is built with, replacing each file's
 /// `[realism] profile` (its per-group settings still apply; docs/REALISM.md).
@@ -47,16 +47,26 @@ pub enum Cfar {
     /// Ordered-statistic CFAR, rank 0.75 of the training cells: robust to strong neighbours
     /// (e.g. a reflector's own multipath images in a corridor), at the price of more detections.
     Os,
+    /// Cell averaging along Doppler, smallest-of-two-sides along range: the TI mmWave SDK
+    /// demo's pair of `cfarCfg` modes.
+    Caso,
+    /// Cell averaging along Doppler, and along range only the range bin's noise floor (the
+    /// median over Doppler): no range window for the static world's other scatterers to mask.
+    Doppler,
 }
 
 impl Cfar {
     /// The default front end with this detector.
     pub fn front_end(self) -> FrontEndConfig {
-        let mut fe = FrontEndConfig::default();
-        fe.cfar.kind = match self {
-            Cfar::Ca => CfarKind::CellAveraging,
-            Cfar::Os => CfarKind::OS_DEFAULT,
+        let name = match self {
+            Cfar::Ca => "ca",
+            Cfar::Os => "os",
+            Cfar::Caso => "caso",
+            Cfar::Doppler => "doppler",
         };
-        fe
+        FrontEndConfig {
+            cfar: CfarParams::named(name).expect("every --cfar value is a detector name"),
+            ..FrontEndConfig::default()
+        }
     }
 }

@@ -34,11 +34,35 @@ impl CfarKind {
     }
 }
 
+/// How a cell is tested against its neighbours along range (the Doppler test is always
+/// [`CfarParams::kind`] over both sides, circular).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum RangeTest {
+    /// [`CfarParams::kind`] over the training cells of both sides.
+    #[default]
+    Both,
+    /// The smaller of the two sides' training-cell means ("smallest of", SO/CASO-CFAR:
+    /// G. V. Trunk, "Range resolution of targets using automatic detectors", IEEE Trans. AES
+    /// 14(5), 1978): a target on one side does not mask its neighbour. Mode 2 of the TI mmWave
+    /// SDK demo's range-direction `cfarCfg`, the mode of every public IWR1843 configuration we
+    /// have (`docs/REALISM.md`, "The point cloud").
+    SmallestOf,
+    /// No range window: the cell must exceed the threshold over its range bin's noise floor
+    /// (the median over Doppler, [`crate::FrontEndProduct::noise_floor`]) and pass the Doppler
+    /// test. A moving radar's static world fills a narrow band of Doppler bins at every range,
+    /// so a range window at the same Doppler holds other static scatterers, which mask each
+    /// other; the Doppler axis beside that band holds noise (`docs/REALISM.md`).
+    Off,
+}
+
 /// CFAR parameters (cells on each side of the cell under test).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CfarParams {
     /// CA or OS.
     pub kind: CfarKind,
+    /// The range-direction test.
+    #[serde(default)]
+    pub range_test: RangeTest,
     /// Guard cells along range.
     pub guard_range: usize,
     /// Training cells along range.
@@ -55,12 +79,38 @@ impl Default for CfarParams {
     fn default() -> Self {
         CfarParams {
             kind: CfarKind::CellAveraging,
+            range_test: RangeTest::Both,
             guard_range: 2,
             train_range: 8,
             guard_doppler: 2,
             train_doppler: 8,
             threshold_db: 12.0,
         }
+    }
+}
+
+impl CfarParams {
+    /// The names users give the detectors (`--cfar`, the Python package's `cfar=`).
+    pub const NAMES: [&'static str; 4] = ["ca", "os", "caso", "doppler"];
+
+    /// The default parameters with the detector `name` ([`Self::NAMES`]): `ca` cell averaging
+    /// along both axes (the default); `os` ordered statistic along both ([`CfarKind::OS_DEFAULT`]);
+    /// `caso` cell averaging along Doppler and smallest-of along range
+    /// ([`RangeTest::SmallestOf`], the TI mmWave SDK demo's pair); `doppler` cell averaging
+    /// along Doppler and the noise floor along range ([`RangeTest::Off`]).
+    pub fn named(name: &str) -> Option<CfarParams> {
+        let (kind, range_test) = match name {
+            "ca" => (CfarKind::CellAveraging, RangeTest::Both),
+            "os" => (CfarKind::OS_DEFAULT, RangeTest::Both),
+            "caso" => (CfarKind::CellAveraging, RangeTest::SmallestOf),
+            "doppler" => (CfarKind::CellAveraging, RangeTest::Off),
+            _ => return None,
+        };
+        Some(CfarParams {
+            kind,
+            range_test,
+            ..CfarParams::default()
+        })
     }
 }
 
@@ -108,10 +158,12 @@ pub(crate) fn is_local_max(map: &[f32], n_bins: usize, n_dop: usize, k: usize, d
 }
 
 /// Detect cells of `map` (`n_bins × n_dop`, range-major) in range bins `k_lo..k_hi` that are
-/// local maxima and exceed the CFAR threshold along both axes. Appends `(k, d)` to `out`;
-/// `scratch` holds training cells. `floor` (per range bin, optional) pre-screens: cells below
-/// half the threshold over the bin's noise floor are not tested (saves the neighbourhood test
-/// on noise; a CFAR noise estimate below half the floor is a rare fluctuation).
+/// local maxima and exceed the CFAR threshold along both axes ([`CfarParams::range_test`]).
+/// Appends `(k, d)` to `out`; `scratch` holds training cells. `floor` (per range bin, optional)
+/// pre-screens: cells below half the threshold over the bin's noise floor are not tested
+/// (saves the neighbourhood test on noise; a CFAR noise estimate below half the floor is a
+/// rare fluctuation). With [`RangeTest::Off`] the floor is the range test, at the full
+/// threshold, and is required.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn detect(
     map: &[f32],
@@ -126,25 +178,60 @@ pub(crate) fn detect(
 ) {
     let alpha = 10f64.powf(p.threshold_db / 10.0) as f32;
     let k_hi = k_hi.min(n_bins);
+    let floor_only = p.range_test == RangeTest::Off;
+    assert!(
+        !floor_only || floor.is_some(),
+        "RangeTest::Off tests against the noise floor"
+    );
+    let pre_scale = if floor_only { alpha } else { 0.5 * alpha };
     for k in k_lo..k_hi {
-        let pre = floor.map_or(0.0, |f| 0.5 * alpha * f[k]);
+        let pre = floor.map_or(0.0, |f| pre_scale * f[k]);
         for d in 0..n_dop {
             let cut = map[k * n_dop + d];
             if !(cut > 0.0) || cut < pre || !is_local_max(map, n_bins, n_dop, k, d) {
                 continue;
             }
             // Range training cells (one-sided at the edges).
-            scratch.clear();
-            for off in (p.guard_range + 1)..=(p.guard_range + p.train_range) {
-                if k >= off {
-                    scratch.push(map[(k - off) * n_dop + d]);
+            let cells = (p.guard_range + 1)..=(p.guard_range + p.train_range);
+            match p.range_test {
+                RangeTest::Off => {}
+                RangeTest::Both => {
+                    scratch.clear();
+                    for off in cells {
+                        if k >= off {
+                            scratch.push(map[(k - off) * n_dop + d]);
+                        }
+                        if k + off < n_bins {
+                            scratch.push(map[(k + off) * n_dop + d]);
+                        }
+                    }
+                    if !scratch.is_empty() && cut <= alpha * noise_estimate(p.kind, scratch) {
+                        continue;
+                    }
                 }
-                if k + off < n_bins {
-                    scratch.push(map[(k + off) * n_dop + d]);
+                RangeTest::SmallestOf => {
+                    let (mut lo, mut n_lo, mut hi, mut n_hi) = (0.0f64, 0usize, 0.0f64, 0usize);
+                    for off in cells {
+                        if k >= off {
+                            lo += map[(k - off) * n_dop + d] as f64;
+                            n_lo += 1;
+                        }
+                        if k + off < n_bins {
+                            hi += map[(k + off) * n_dop + d] as f64;
+                            n_hi += 1;
+                        }
+                    }
+                    // One-sided at the edges: the side that has cells.
+                    let noise = match (n_lo, n_hi) {
+                        (0, 0) => None,
+                        (0, _) => Some(hi / n_hi as f64),
+                        (_, 0) => Some(lo / n_lo as f64),
+                        _ => Some((lo / n_lo as f64).min(hi / n_hi as f64)),
+                    };
+                    if noise.is_some_and(|z| cut <= alpha * z as f32) {
+                        continue;
+                    }
                 }
-            }
-            if !scratch.is_empty() && cut <= alpha * noise_estimate(p.kind, scratch) {
-                continue;
             }
             // Doppler training cells (circular), only if the Doppler axis is long enough.
             if n_dop > 2 * (p.guard_doppler + p.train_doppler) {
@@ -206,5 +293,102 @@ mod tests {
             detect(&map, nb, nd, 0, nb, &p, None, &mut Vec::new(), &mut out);
             assert_eq!(out, vec![(30, 5)], "{kind:?}");
         }
+    }
+
+    /// A moving radar's static world: scatterers every 4 range bins in one Doppler column, on
+    /// noise of power 1 (floor 1). Every one is 30 dB over the noise; the range window at their
+    /// Doppler holds the others.
+    /// (range bins, Doppler bins, map, floor, the targets' cells).
+    type Ridge = (usize, usize, Vec<f32>, Vec<f32>, Vec<(usize, usize)>);
+
+    fn static_ridge() -> Ridge {
+        let (nb, nd) = (96, 32);
+        let mut map = vec![1.0f32; nb * nd];
+        for (i, m) in map.iter_mut().enumerate() {
+            *m += 0.5 * ((i * 7919) % 13) as f32 / 13.0;
+        }
+        let targets: Vec<(usize, usize)> = (20..76).step_by(4).map(|k| (k, 27)).collect();
+        for &(k, d) in &targets {
+            map[k * nd + d] = 1000.0;
+            // The window's main lobe: one bin either side in range, a quarter of the power.
+            map[(k - 1) * nd + d] = 250.0;
+            map[(k + 1) * nd + d] = 250.0;
+        }
+        (nb, nd, map, vec![1.25f32; nb], targets)
+    }
+
+    #[test]
+    fn a_dense_range_ridge_masks_the_range_window_but_not_the_floor_test() {
+        let (nb, nd, map, floor, targets) = static_ridge();
+        let run = |range_test| {
+            let p = CfarParams {
+                range_test,
+                ..Default::default()
+            };
+            let mut out = Vec::new();
+            detect(
+                &map,
+                nb,
+                nd,
+                0,
+                nb,
+                &p,
+                Some(&floor),
+                &mut Vec::new(),
+                &mut out,
+            );
+            out
+        };
+        // Both sides' training cells (3..=10 bins off) hold 4–6 of the ridge's cells: masked.
+        assert!(run(RangeTest::Both).is_empty());
+        // Smallest-of sees only the ridge's two ends, whose outer side is noise.
+        assert_eq!(run(RangeTest::SmallestOf), vec![(20, 27), (72, 27)]);
+        assert_eq!(run(RangeTest::Off), targets);
+    }
+
+    #[test]
+    fn smallest_of_sees_a_target_beside_a_stronger_one() {
+        let (nb, nd) = (64, 32);
+        let mut map = vec![1.0f32; nb * nd];
+        map[30 * nd + 5] = 100.0;
+        // A 30 dB stronger target 5 bins further, in the far side's training cells.
+        map[35 * nd + 5] = 1e5;
+        let run = |range_test| {
+            let p = CfarParams {
+                range_test,
+                ..Default::default()
+            };
+            let mut out = Vec::new();
+            detect(&map, nb, nd, 0, nb, &p, None, &mut Vec::new(), &mut out);
+            out
+        };
+        assert_eq!(run(RangeTest::Both), vec![(35, 5)]);
+        assert_eq!(run(RangeTest::SmallestOf), vec![(30, 5), (35, 5)]);
+    }
+
+    #[test]
+    fn the_floor_test_is_the_full_threshold_and_noise_does_not_pass_it() {
+        // 15.8× the floor is the 12 dB threshold: 15 does not pass, 17 does.
+        let (nb, nd) = (64, 32);
+        let mut map = vec![1.0f32; nb * nd];
+        map[20 * nd + 5] = 15.0;
+        map[40 * nd + 9] = 17.0;
+        let p = CfarParams {
+            range_test: RangeTest::Off,
+            ..Default::default()
+        };
+        let mut out = Vec::new();
+        detect(
+            &map,
+            nb,
+            nd,
+            0,
+            nb,
+            &p,
+            Some(&vec![1.0; nb]),
+            &mut Vec::new(),
+            &mut out,
+        );
+        assert_eq!(out, vec![(40, 9)]);
     }
 }

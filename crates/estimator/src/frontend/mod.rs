@@ -15,7 +15,7 @@ mod window;
 
 pub(crate) use angle::estimate_angle;
 pub use angle::{AngleEstimate, ArrayLayout, RowChannel};
-pub use cfar::{CfarKind, CfarParams};
+pub use cfar::{CfarKind, CfarParams, RangeTest};
 pub use points::Refined;
 pub use window::Window;
 
