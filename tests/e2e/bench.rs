@@ -190,6 +190,64 @@ fn os_cfar_recovers_the_corridor_reflectors_that_ca_cfar_masks() {
     assert!(stderr(&o).contains("detector"), "{}", stderr(&o));
 }
 
+/// `--cfar doppler` in a furnished room (docs/SCENES.md, "The detector"): the range window of
+/// the default CA-CFAR holds the other static scatterers at a static point's Doppler, so few
+/// are detected and the temporal segmentation refuses most frames; the noise-floor range test
+/// detects them, and `radartrack` estimates every frame after the first within 20 mm/s.
+#[test]
+fn the_doppler_detector_keeps_the_track_in_a_furnished_room() {
+    let tmp = tempfile::tempdir().unwrap();
+    let suite = tmp.path().join("suite");
+    std::fs::create_dir(&suite).unwrap();
+    let cfg = repo().join("scenes/radar/iwr1843_radartrack.cfg");
+    let text = std::fs::read_to_string(repo().join("scenes/rooms/room_busy.toml")).unwrap();
+    let line = text.lines().find(|l| l.starts_with("radar_cfg")).unwrap();
+    let text = text.replace(line, &format!("radar_cfg = {:?}", cfg.to_str().unwrap()));
+    std::fs::write(suite.join("room_busy.toml"), text).unwrap();
+    let run = |out: &str, cfar: &str| {
+        let args = [
+            "bench",
+            "suite",
+            "--frames",
+            "12",
+            "--methods",
+            "radartrack",
+            "--cfar",
+            cfar,
+            "--out",
+            out,
+        ];
+        ok(&egoradar_in(tmp.path(), &args));
+        rows(tmp.path().join(out).join("results.csv"))
+    };
+    let ok_errors = |rs: &[std::collections::HashMap<String, String>]| -> Vec<f64> {
+        rs.iter()
+            .filter(|r| r["status"] == "ok")
+            .map(|r| {
+                (r["speed_m_s"].parse::<f64>().unwrap()
+                    - r["truth_speed_m_s"].parse::<f64>().unwrap())
+                .abs()
+            })
+            .collect()
+    };
+    let (ca, dop) = (run("ca", "ca"), run("doppler", "doppler"));
+    let (ca, dop) = (ok_errors(&ca), ok_errors(&dop));
+    assert!(dop.len() >= 11, "doppler: {} of 12 frames", dop.len());
+    assert!(
+        dop.len() > ca.len(),
+        "doppler {} vs ca {}",
+        dop.len(),
+        ca.len()
+    );
+    assert!(dop.iter().all(|&e| e < 0.02), "{dop:?}");
+    let meta: serde_json::Value =
+        serde_json::from_slice(&read(tmp.path().join("doppler/run.json"))).unwrap();
+    assert_eq!(
+        meta["detector"],
+        "CA-CFAR along Doppler (noise floor along range)"
+    );
+}
+
 #[test]
 fn three_shards_merged_equal_one_run() {
     let t = tiny_suite(&SCENES);
