@@ -118,10 +118,22 @@ def test_bad_arguments():
         egoradar.estimate(sim.adc, sim.cfg, methods="imu", imu=bad_imu)
 
 
-def test_every_detector_name_runs():
+def test_every_detector_name_runs_and_maps_to_its_detector():
     # The CLI's --cfar names (ca, os, caso, doppler) are the package's too; on the sub-Doppler
     # UGV run (three corners) each gives the frame an estimate.
     sim = egoradar.Scene.from_file(SCENES / "speed_ugv_0p015.toml").simulate(frames=1, seed=5)
     for name in ["ca", "os", "caso", "doppler"]:
         est = egoradar.estimate(sim.adc, sim.cfg, methods="doppler-interp", cfar=name)
         assert est[0]["status"] == "ok", (name, est[0]["status"])
+    # In a furnished room the range tests differ (docs/SCENES.md, "The detector"): the CA range
+    # window masks the static scatterers that smallest-of and the noise floor let through, so
+    # radartrack's temporal segmentation confirms more frames.
+    room = egoradar.Scene.from_file(SCENES.parent / "rooms" / "room_busy.toml").simulate(frames=12)
+    ok = {
+        name: sum(
+            e["status"] == "ok"
+            for e in egoradar.estimate(room.adc, room.cfg, methods="radartrack", cfar=name)
+        )
+        for name in ["ca", "caso", "doppler"]
+    }
+    assert ok["doppler"] > ok["ca"] and ok["caso"] > ok["ca"], ok

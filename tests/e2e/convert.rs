@@ -280,6 +280,42 @@ fn estimate_reads_a_bin_cut_short_to_its_last_whole_frame() {
     assert!(err.contains("adc_data.bin") && err.contains("777"), "{err}");
 }
 
+/// `estimate` reads packets one frame ahead on a thread of its own (`ReadAhead`): under
+/// `--strict` a last frame cut short is an error in its place — after the rows of the frames
+/// before it on stdout, and with no `--out` file left behind.
+#[test]
+fn estimate_strict_packets_fail_at_the_cut_frame_after_the_frames_before_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("radar.cfg");
+    std::fs::write(&cfg, CFG).unwrap();
+    let s = stream(3);
+    let cap = tmp.path().join("cut.pcap");
+    std::fs::write(&cap, pcap(&packets(&s[..2 * BPF + 5000], 0))).unwrap();
+    let (cap_s, cfg_s) = (cap.to_str().unwrap(), cfg.to_str().unwrap());
+    let args = ["estimate", "--pcap", cap_s, "--cfg", cfg_s, "--strict"];
+    let mut stdout_args = args.to_vec();
+    stdout_args.extend(["--method", "doppler-argmax"]);
+    let out = egoradar(&stdout_args);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("the last frame (frame 2) is cut short") && err.contains("--strict"),
+        "{err}"
+    );
+    let rows = String::from_utf8(out.stdout).unwrap();
+    let frames: Vec<&str> = rows
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(frames, ["0", "1"], "{rows}");
+    let dest = tmp.path().join("rows.csv");
+    let mut file_args = args.to_vec();
+    file_args.extend(["--out", dest.to_str().unwrap()]);
+    assert_eq!(egoradar(&file_args).status.code(), Some(2));
+    assert!(!dest.exists());
+}
+
 #[test]
 fn offset_binary_data_is_flagged_and_read_with_the_option() {
     let tmp = tempfile::tempdir().unwrap();

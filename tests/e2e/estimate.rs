@@ -235,10 +235,11 @@ fn estimate_bad_input_is_one_line_exit_2() {
     check(egoradar(&["estimate", d, "--strict"]), "adc_data.bin");
 }
 
-/// The capture is read one frame ahead on a second thread (`ReadAhead` in the CLI): rows come
-/// in frame order, a write error while the reader waits for a buffer ends the command instead
-/// of hanging it, and a truncated capture under `--strict` (refused by its length before any
-/// frame) leaves no `--out` behind.
+/// The capture is read one frame ahead on a second thread (`ReadAhead` in the CLI, on a
+/// machine with two cores or more): rows come in frame order, and a write error while the
+/// reader waits for a buffer back ends the command instead of hanging it (this part only
+/// catches a hang: the error itself was there before). A cut frame's error in its place:
+/// `convert.rs`, `estimate_strict_packets_fail_at_the_cut_frame_after_the_frames_before_it`.
 #[test]
 fn estimate_reads_ahead_in_order_and_stops_cleanly() {
     let tmp = tempfile::tempdir().unwrap();
@@ -285,25 +286,4 @@ fn estimate_reads_ahead_in_order_and_stops_cleanly() {
         assert!(!status.success());
         assert!(err.contains("/dev/full"), "{err}");
     }
-
-    let bin = tmp.path().join("adc_data.bin");
-    let bytes = std::fs::read(&bin).unwrap();
-    std::fs::write(&bin, &bytes[..bytes.len() - 6]).unwrap();
-    let dest = tmp.path().join("rows.csv");
-    let out = egoradar(&[
-        "estimate",
-        d,
-        "--strict",
-        "--method",
-        "doppler-interp",
-        "--out",
-        dest.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert!(
-        err.contains("adc_data.bin") && err.contains("15 frames and 393210 bytes left over"),
-        "{err}"
-    );
-    assert!(!dest.exists());
 }

@@ -102,7 +102,11 @@ pub fn detector_name(p: &egoradar_estimator::CfarParams) -> String {
     };
     match p.range_test {
         RangeTest::Both => kind,
-        RangeTest::SmallestOf => format!("{kind} (smallest-of along range)"),
+        // Smallest-of averages each side, whatever the Doppler test's kind.
+        RangeTest::SmallestOf if p.kind == egoradar_estimator::CfarKind::CellAveraging => {
+            format!("{kind} (smallest-of along range)")
+        }
+        RangeTest::SmallestOf => format!("{kind} along Doppler, CA smallest-of along range"),
         RangeTest::Off => format!("{kind} along Doppler (noise floor along range)"),
     }
 }

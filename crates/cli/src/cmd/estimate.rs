@@ -223,11 +223,14 @@ impl Frames {
 /// work on the frame before (`docs/PERFORMANCE.md`, "`estimate` end to end, Stop 20"). Frames
 /// come out in order and an error in its place, after the frames before it; the reader stops
 /// at the first error. A frame handed back ([`ReadAhead::recycle`]) lends its buffer to a later
-/// frame, so at most three frames exist: one being estimated, one queued, one being decoded.
+/// frame, and the reader decodes only while fewer than two frames are out, so at most two
+/// exist: one being estimated, one queued or being decoded.
 /// On one core (the process's CPU affinity, `available_parallelism`) the frames are read in
 /// line instead: there the hand-over between two threads costs more than it saves.
 struct ReadAhead {
     inline: Option<(Frames, RadarConfig)>,
+    /// The reader's frame source, once it has ended.
+    ended: Option<Frames>,
     rx: Option<Receiver<anyhow::Result<AdcFrame>>>,
     back: Option<Sender<AdcFrame>>,
     handle: Option<JoinHandle<Frames>>,
@@ -238,6 +241,7 @@ impl ReadAhead {
         if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
             return Ok(ReadAhead {
                 inline: Some((frames, cfg)),
+                ended: None,
                 rx: None,
                 back: None,
                 handle: None,
@@ -278,6 +282,7 @@ impl ReadAhead {
             .context("starting the capture reader thread")?;
         Ok(ReadAhead {
             inline: None,
+            ended: None,
             rx: Some(rx),
             back: Some(back),
             handle: Some(handle),
@@ -289,7 +294,17 @@ impl ReadAhead {
         if let Some((frames, cfg)) = &mut self.inline {
             return frames.next_frame(cfg);
         }
-        self.rx.as_ref()?.recv().ok()
+        match self.rx.as_ref()?.recv() {
+            Ok(r) => Some(r),
+            // The reader has ended: take its frame source back now, so that a panic on its
+            // thread surfaces here, before anything is written as if the capture had ended.
+            Err(_) => {
+                if let Some(h) = self.handle.take() {
+                    self.ended = Some(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+                }
+                None
+            }
+        }
     }
 
     /// Hand a frame back for a later frame's buffer.
@@ -303,10 +318,14 @@ impl ReadAhead {
         }
     }
 
-    /// Wait for the reader to end and take its frame source back (for `cut_short`). A panic on
-    /// the reader thread is resumed here.
+    /// The frame source back, once [`Self::next_frame`] has returned `None` (for
+    /// `cut_short`); before that, close the queue and wait for the reader. A panic on the reader
+    /// thread is resumed.
     fn finish(mut self) -> Frames {
         if let Some((frames, _)) = self.inline.take() {
+            return frames;
+        }
+        if let Some(frames) = self.ended.take() {
             return frames;
         }
         self.rx = None;
@@ -317,15 +336,15 @@ impl ReadAhead {
 }
 
 impl Drop for ReadAhead {
-    /// On an early return: close both channels (the reader's next send or wait fails and it
-    /// ends), then wait for it, so no thread outlives the command.
+    /// On an early return (an error of the estimating side): close both channels, so the
+    /// reader's next send or wait fails and it ends, but do not wait for it — it may be blocked
+    /// in a read of a stream (`--bin` a FIFO whose writer paused), and the command is ending
+    /// with the error; the thread ends with the process.
     fn drop(&mut self) {
         // Both channels: the reader may be waiting to send a frame or for a buffer back.
         self.rx = None;
         self.back = None;
-        if let Some(h) = self.handle.take() {
-            let _ = h.join();
-        }
+        drop(self.handle.take());
     }
 }
 

@@ -24,7 +24,8 @@ impl CfarKind {
         rank_fraction: 0.75,
     };
 
-    /// The detector by the name users give it: `ca` or `os` ([`Self::OS_DEFAULT`]).
+    /// The noise estimate by its name, `ca` or `os` ([`Self::OS_DEFAULT`]); the detectors
+    /// users select (`--cfar`, with the range test) are [`CfarParams::named`].
     pub fn from_name(name: &str) -> Option<CfarKind> {
         match name {
             "ca" => Some(CfarKind::CellAveraging),
@@ -41,7 +42,8 @@ pub enum RangeTest {
     /// [`CfarParams::kind`] over the training cells of both sides.
     #[default]
     Both,
-    /// The smaller of the two sides' training-cell means ("smallest of", SO/CASO-CFAR:
+    /// The smaller of the two sides' training-cell means — cell averaging on each side,
+    /// whatever [`CfarParams::kind`] ("smallest of", SO/CASO-CFAR:
     /// G. V. Trunk, "Range resolution of targets using automatic detectors", IEEE Trans. AES
     /// 14(5), 1978): a target on one side does not mask its neighbour. Mode 2 of the TI mmWave
     /// SDK demo's range-direction `cfarCfg`, the mode of every public IWR1843 configuration we
@@ -51,7 +53,10 @@ pub enum RangeTest {
     /// (the median over Doppler, [`crate::FrontEndProduct::noise_floor`]) and pass the Doppler
     /// test. A moving radar's static world fills a narrow band of Doppler bins at every range,
     /// so a range window at the same Doppler holds other static scatterers, which mask each
-    /// other; the Doppler axis beside that band holds noise (`docs/REALISM.md`).
+    /// other; the Doppler training cells beside that band hold noise as long as the band is
+    /// narrower than the guard and training cells (the band's width is `v·(1 − cos θ_max)` over
+    /// the bin width: 3 bins at 0.25 m/s and ±60° for the paper's configuration; at higher speeds
+    /// or wider fields the Doppler test masks part of the band too) (`docs/REALISM.md`).
     Off,
 }
 
@@ -188,7 +193,9 @@ pub(crate) fn detect(
         let pre = floor.map_or(0.0, |f| pre_scale * f[k]);
         for d in 0..n_dop {
             let cut = map[k * n_dop + d];
-            if !(cut > 0.0) || cut < pre || !is_local_max(map, n_bins, n_dop, k, d) {
+            // (The floor test proper refuses a cell at the threshold, as the window tests do.)
+            let below = if floor_only { cut <= pre } else { cut < pre };
+            if !(cut > 0.0) || below || !is_local_max(map, n_bins, n_dop, k, d) {
                 continue;
             }
             // Range training cells (one-sided at the edges).
@@ -339,7 +346,8 @@ mod tests {
             );
             out
         };
-        // Both sides' training cells (3..=10 bins off) hold 4–6 of the ridge's cells: masked.
+        // An interior target's 16 training cells (3..=10 bins off) hold 12 of the ridge's cells
+        // (two peaks and four lobes each side): masked.
         assert!(run(RangeTest::Both).is_empty());
         // Smallest-of sees only the ridge's two ends, whose outer side is noise.
         assert_eq!(run(RangeTest::SmallestOf), vec![(20, 27), (72, 27)]);
@@ -368,9 +376,11 @@ mod tests {
 
     #[test]
     fn the_floor_test_is_the_full_threshold_and_noise_does_not_pass_it() {
-        // 15.8× the floor is the 12 dB threshold: 15 does not pass, 17 does.
+        // 15.8× the floor is the 12 dB threshold: 15 does not pass, 17 does. The map's noise
+        // (0.1) is below the floor given, so the Doppler test passes both: only the floor test
+        // can refuse the 15.
         let (nb, nd) = (64, 32);
-        let mut map = vec![1.0f32; nb * nd];
+        let mut map = vec![0.1f32; nb * nd];
         map[20 * nd + 5] = 15.0;
         map[40 * nd + 9] = 17.0;
         let p = CfarParams {
