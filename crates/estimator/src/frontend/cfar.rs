@@ -302,6 +302,23 @@ mod tests {
         }
     }
 
+    /// `detect` over the whole map with the default parameters and `range_test`.
+    fn detect_with(
+        map: &[f32],
+        nb: usize,
+        nd: usize,
+        range_test: RangeTest,
+        floor: Option<&[f32]>,
+    ) -> Vec<(usize, usize)> {
+        let p = CfarParams {
+            range_test,
+            ..Default::default()
+        };
+        let mut out = Vec::new();
+        detect(map, nb, nd, 0, nb, &p, floor, &mut Vec::new(), &mut out);
+        out
+    }
+
     /// A moving radar's static world: scatterers every 4 range bins in one Doppler column, on
     /// noise of power 1 (floor 1). Every one is 30 dB over the noise; the range window at their
     /// Doppler holds the others.
@@ -327,25 +344,7 @@ mod tests {
     #[test]
     fn a_dense_range_ridge_masks_the_range_window_but_not_the_floor_test() {
         let (nb, nd, map, floor, targets) = static_ridge();
-        let run = |range_test| {
-            let p = CfarParams {
-                range_test,
-                ..Default::default()
-            };
-            let mut out = Vec::new();
-            detect(
-                &map,
-                nb,
-                nd,
-                0,
-                nb,
-                &p,
-                Some(&floor),
-                &mut Vec::new(),
-                &mut out,
-            );
-            out
-        };
+        let run = |range_test| detect_with(&map, nb, nd, range_test, Some(&floor));
         // An interior target's 16 training cells (3..=10 bins off) hold 12 of the ridge's cells
         // (two peaks and four lobes each side): masked.
         assert!(run(RangeTest::Both).is_empty());
@@ -361,15 +360,7 @@ mod tests {
         map[30 * nd + 5] = 100.0;
         // A 30 dB stronger target 5 bins further, in the far side's training cells.
         map[35 * nd + 5] = 1e5;
-        let run = |range_test| {
-            let p = CfarParams {
-                range_test,
-                ..Default::default()
-            };
-            let mut out = Vec::new();
-            detect(&map, nb, nd, 0, nb, &p, None, &mut Vec::new(), &mut out);
-            out
-        };
+        let run = |range_test| detect_with(&map, nb, nd, range_test, None);
         assert_eq!(run(RangeTest::Both), vec![(35, 5)]);
         assert_eq!(run(RangeTest::SmallestOf), vec![(30, 5), (35, 5)]);
     }
@@ -383,22 +374,7 @@ mod tests {
         let mut map = vec![0.1f32; nb * nd];
         map[20 * nd + 5] = 15.0;
         map[40 * nd + 9] = 17.0;
-        let p = CfarParams {
-            range_test: RangeTest::Off,
-            ..Default::default()
-        };
-        let mut out = Vec::new();
-        detect(
-            &map,
-            nb,
-            nd,
-            0,
-            nb,
-            &p,
-            Some(&vec![1.0; nb]),
-            &mut Vec::new(),
-            &mut out,
-        );
+        let out = detect_with(&map, nb, nd, RangeTest::Off, Some(&vec![1.0; nb]));
         assert_eq!(out, vec![(40, 9)]);
     }
 }
