@@ -4,7 +4,7 @@
 //! asserted: the lab world shows its clutter — the range–Doppler map's typical cell holds more
 //! power, and detections reach ranges the ideal world has no scatterer at.
 
-use egoradar_estimator::{FrontEnd, FrontEndConfig};
+use egoradar_estimator::{CfarParams, FrontEnd, FrontEndConfig};
 use egoradar_radar::AdcFrame;
 use egoradar_scene::{RealismProfile, Scene};
 use egoradar_signal::Synthesizer;
@@ -23,6 +23,10 @@ struct Cloud {
 }
 
 fn cloud(profile: RealismProfile, frames: u64) -> Cloud {
+    cloud_with(profile, frames, CfarParams::default())
+}
+
+fn cloud_with(profile: RealismProfile, frames: u64, cfar: CfarParams) -> Cloud {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../scenes/example_office.toml"
@@ -32,12 +36,16 @@ fn cloud(profile: RealismProfile, frames: u64) -> Cloud {
     let world = scene.build().unwrap();
     let cfg = world.radar_config().clone();
     let synth = Synthesizer::new(&cfg, &scene.signal_settings()).unwrap();
-    let uncapped = FrontEndConfig {
-        max_points: 100_000,
+    let capped = FrontEndConfig {
+        cfar,
         ..FrontEndConfig::default()
     };
+    let uncapped = FrontEndConfig {
+        max_points: 100_000,
+        ..capped.clone()
+    };
     let mut fe = FrontEnd::new(&cfg, uncapped).unwrap();
-    let mut fe_capped = FrontEnd::new(&cfg, FrontEndConfig::default()).unwrap();
+    let mut fe_capped = FrontEnd::new(&cfg, capped).unwrap();
     let mut out = AdcFrame::zeros(0, synth.shape());
     let mut c = Cloud {
         counts: Vec::new(),
@@ -88,9 +96,9 @@ fn the_lab_office_shows_its_clutter() {
     }
     // The clutter carpet doubles the range–Doppler map's typical cell (measured 2.0×) and the
     // detections reach ranges where the ideal world has no scatterer (floor and wall
-    // samples); the cell-averaging CFAR raises its threshold with the carpet, so the count of
-    // detections per frame does not grow (measured 5–6 against 4–7: docs/REALISM.md says how
-    // that compares with a real IWR1843 indoors).
+    // samples); the count of detections per frame does not grow (measured 5–6 against 4–7):
+    // the CA range window at a static point's Doppler holds the other static scatterers, which
+    // mask each other (docs/REALISM.md, "The point cloud"; the next test).
     assert!(
         lab.rd_median > 1.5 * ideal.rd_median,
         "{} vs {}",
@@ -103,4 +111,39 @@ fn the_lab_office_shows_its_clutter() {
         lab.range_m,
         ideal.range_m
     );
+}
+
+/// `--cfar doppler` (the range bin's noise floor instead of a range window) on the same frames:
+/// the lab office's static scatterers are detected instead of masking each other — measured
+/// 41–45 per frame uncapped against the default detector's 6, 16–20 in the ideal world. A real
+/// IWR1843 indoors shows tens of points (TI's out-of-box demo caps its output at 100; a user
+/// reports 64 with two people in a room, TI E2E 1114543; docs/REALISM.md).
+#[test]
+fn the_noise_floor_detector_sees_the_lab_office_s_static_world() {
+    let doppler = CfarParams::named("doppler").unwrap();
+    let ca = cloud(RealismProfile::Lab, 3);
+    let lab = cloud_with(RealismProfile::Lab, 3, doppler);
+    let ideal = cloud_with(RealismProfile::Ideal, 3, doppler);
+    for (name, c) in [("lab, doppler", &lab), ("ideal, doppler", &ideal)] {
+        eprintln!(
+            "{name}: detections per frame {:?} (capped {:?}), range {:.2}–{:.2} m, azimuth {:.0}…{:.0}°",
+            c.counts, c.capped, c.range_m.0, c.range_m.1, c.azimuth_deg.0, c.azimuth_deg.1
+        );
+    }
+    for f in 0..3 {
+        assert!(lab.counts[f] >= 30, "{:?}", lab.counts);
+        assert!(
+            lab.counts[f] >= 3 * ca.counts[f],
+            "{:?} vs CA {:?}",
+            lab.counts,
+            ca.counts
+        );
+        assert!(
+            lab.counts[f] > ideal.counts[f],
+            "{:?} vs ideal {:?}",
+            lab.counts,
+            ideal.counts
+        );
+        assert_eq!(lab.capped[f], FrontEndConfig::default().max_points);
+    }
 }
