@@ -227,25 +227,31 @@ impl Frames {
 /// exist: one being estimated, one queued or being decoded.
 /// On one core (the process's CPU affinity, `available_parallelism`) the frames are read in
 /// line instead: there the hand-over between two threads costs more than it saves.
-struct ReadAhead {
-    inline: Option<(Frames, RadarConfig)>,
-    /// The reader's frame source, once it has ended.
-    ended: Option<Frames>,
+enum ReadAhead {
+    /// One core: the frames are read in line.
+    Inline(Frames, RadarConfig),
+    /// A reader thread.
+    Thread(Reader),
+}
+
+/// The reader thread's ends of the two channels, and its frame source once it has ended.
+///
+/// Dropped on an early return (an error of the estimating side), the fields go in order: both
+/// channels close, so the reader's next send or wait fails and it ends, and the handle is let
+/// go without waiting for it — the reader may be blocked in a read of a stream (`--bin` a FIFO
+/// whose writer paused), and the command is ending with the error; the thread ends with the
+/// process.
+struct Reader {
     rx: Option<Receiver<anyhow::Result<AdcFrame>>>,
     back: Option<Sender<AdcFrame>>,
     handle: Option<JoinHandle<Frames>>,
+    ended: Option<Frames>,
 }
 
 impl ReadAhead {
     fn start(mut frames: Frames, cfg: RadarConfig) -> anyhow::Result<Self> {
         if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
-            return Ok(ReadAhead {
-                inline: Some((frames, cfg)),
-                ended: None,
-                rx: None,
-                back: None,
-                handle: None,
-            });
+            return Ok(ReadAhead::Inline(frames, cfg));
         }
         let (tx, rx) = sync_channel(1);
         let (back, back_rx) = channel::<AdcFrame>();
@@ -280,27 +286,27 @@ impl ReadAhead {
                 frames
             })
             .context("starting the capture reader thread")?;
-        Ok(ReadAhead {
-            inline: None,
-            ended: None,
+        Ok(ReadAhead::Thread(Reader {
             rx: Some(rx),
             back: Some(back),
             handle: Some(handle),
-        })
+            ended: None,
+        }))
     }
 
     /// The next frame, or `None` at the end of the capture.
     fn next_frame(&mut self) -> Option<anyhow::Result<AdcFrame>> {
-        if let Some((frames, cfg)) = &mut self.inline {
-            return frames.next_frame(cfg);
-        }
-        match self.rx.as_ref()?.recv() {
+        let t = match self {
+            ReadAhead::Inline(frames, cfg) => return frames.next_frame(cfg),
+            ReadAhead::Thread(t) => t,
+        };
+        match t.rx.as_ref()?.recv() {
             Ok(r) => Some(r),
             // The reader has ended: take its frame source back now, so that a panic on its
             // thread surfaces here, before anything is written as if the capture had ended.
             Err(_) => {
-                if let Some(h) = self.handle.take() {
-                    self.ended = Some(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+                if let Some(h) = t.handle.take() {
+                    t.ended = Some(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
                 }
                 None
             }
@@ -309,42 +315,32 @@ impl ReadAhead {
 
     /// Hand a frame back for a later frame's buffer.
     fn recycle(&mut self, frame: AdcFrame) {
-        if let Some((frames, _)) = &mut self.inline {
-            return frames.recycle(frame);
-        }
-        // The reader may have finished already; the buffer is then simply dropped.
-        if let Some(b) = &self.back {
-            let _ = b.send(frame);
+        match self {
+            ReadAhead::Inline(frames, _) => frames.recycle(frame),
+            // The reader may have finished already; the buffer is then simply dropped.
+            ReadAhead::Thread(t) => {
+                if let Some(b) = &t.back {
+                    let _ = b.send(frame);
+                }
+            }
         }
     }
 
     /// The frame source back, once [`Self::next_frame`] has returned `None` (for
     /// `cut_short`); before that, close the queue and wait for the reader. A panic on the reader
     /// thread is resumed.
-    fn finish(mut self) -> Frames {
-        if let Some((frames, _)) = self.inline.take() {
+    fn finish(self) -> Frames {
+        let mut t = match self {
+            ReadAhead::Inline(frames, _) => return frames,
+            ReadAhead::Thread(t) => t,
+        };
+        if let Some(frames) = t.ended.take() {
             return frames;
         }
-        if let Some(frames) = self.ended.take() {
-            return frames;
-        }
-        self.rx = None;
-        self.back = None;
-        let h = self.handle.take().expect("finish is called once");
+        t.rx = None;
+        t.back = None;
+        let h = t.handle.take().expect("the reader is joined once");
         h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))
-    }
-}
-
-impl Drop for ReadAhead {
-    /// On an early return (an error of the estimating side): close both channels, so the
-    /// reader's next send or wait fails and it ends, but do not wait for it — it may be blocked
-    /// in a read of a stream (`--bin` a FIFO whose writer paused), and the command is ending
-    /// with the error; the thread ends with the process.
-    fn drop(&mut self) {
-        // Both channels: the reader may be waiting to send a frame or for a buffer back.
-        self.rx = None;
-        self.back = None;
-        drop(self.handle.take());
     }
 }
 

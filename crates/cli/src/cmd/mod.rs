@@ -58,15 +58,30 @@ pub enum Cfar {
 impl Cfar {
     /// The default front end with this detector.
     pub fn front_end(self) -> FrontEndConfig {
-        let name = match self {
-            Cfar::Ca => "ca",
-            Cfar::Os => "os",
-            Cfar::Caso => "caso",
-            Cfar::Doppler => "doppler",
-        };
+        // The value's command-line name is the detector's name (`CfarParams::NAMES`).
+        let v = clap::ValueEnum::to_possible_value(&self).expect("no --cfar value is skipped");
         FrontEndConfig {
-            cfar: CfarParams::named(name).expect("every --cfar value is a detector name"),
+            cfar: CfarParams::named(v.get_name()).expect("every --cfar value is a detector name"),
             ..FrontEndConfig::default()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::ValueEnum;
+
+    #[test]
+    fn every_cfar_value_is_a_detector_by_its_name() {
+        let names: Vec<String> = Cfar::value_variants()
+            .iter()
+            .map(|c| c.to_possible_value().unwrap().get_name().to_string())
+            .collect();
+        assert_eq!(names, CfarParams::NAMES);
+        for c in Cfar::value_variants() {
+            let name = c.to_possible_value().unwrap().get_name().to_string();
+            assert_eq!(Some(c.front_end().cfar), CfarParams::named(&name));
         }
     }
 }

@@ -23,16 +23,6 @@ impl CfarKind {
     pub const OS_DEFAULT: CfarKind = CfarKind::OrderedStatistic {
         rank_fraction: 0.75,
     };
-
-    /// The noise estimate by its name, `ca` or `os` ([`Self::OS_DEFAULT`]); the detectors
-    /// users select (`--cfar`, with the range test) are [`CfarParams::named`].
-    pub fn from_name(name: &str) -> Option<CfarKind> {
-        match name {
-            "ca" => Some(CfarKind::CellAveraging),
-            "os" => Some(CfarKind::OS_DEFAULT),
-            _ => None,
-        }
-    }
 }
 
 /// How a cell is tested against its neighbours along range (the Doppler test is always
