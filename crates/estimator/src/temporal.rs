@@ -261,6 +261,16 @@ fn horizontal(r: f64, az: f64, el: f64) -> [f64; 2] {
     [rh * az.sin(), rh * az.cos()]
 }
 
+/// A planar velocity (m/s) in the segmentation's convention: heading `atan2(v_x, v_y)` (rad)
+/// with the speed `|v| ≥ 0`, or, under a heading or axis prior `α`, `α` with the signed speed
+/// along it.
+fn heading_and_speed(v: [f64; 2], alpha: Option<f64>) -> (f64, f64) {
+    match alpha {
+        Some(a) => (a, v[0] * a.sin() + v[1] * a.cos()),
+        None => (v[0].atan2(v[1]), v[0].hypot(v[1])),
+    }
+}
+
 impl TemporalSegmenter {
     /// Segment `front`'s points of the frame at `t_s` (module docs), and remember the frame.
     pub(crate) fn segment(
@@ -556,11 +566,9 @@ impl TemporalSegmenter {
                 )) > same_world;
             (close && disjoint) || tied_overlap
         }) {
-            // The segmentation's convention: heading α with speed ≥ 0, or the prior's α with a
-            // signed speed.
-            let heading_speed = |v: [f64; 2]| match alpha {
-                Some(a) => (a.to_degrees(), v[0] * a.sin() + v[1] * a.cos()),
-                None => (v[0].atan2(v[1]).to_degrees(), v[0].hypot(v[1])),
+            let heading_speed = |v: [f64; 2]| {
+                let (h, s) = heading_and_speed(v, alpha);
+                (h.to_degrees(), s)
             };
             let (hb, sb) = heading_speed(best.v);
             let (hr, sr) = heading_speed(rival.v);
@@ -648,19 +656,7 @@ impl TemporalSegmenter {
             });
         }
         let v = refit(best.v, &static_idx);
-        let (heading, speed) = match alpha {
-            Some(a) => {
-                let s = v[0] * a.sin() + v[1] * a.cos();
-                (a, s)
-            }
-            None => (v[0].atan2(v[1]), v[0].hypot(v[1])),
-        };
-        // The segmentation's convention: heading α with speed ≥ 0 unless a prior fixes α.
-        let (heading, speed) = if alpha.is_none() && speed < 0.0 {
-            (wrap_pi(heading + std::f64::consts::PI), -speed)
-        } else {
-            (heading, speed)
-        };
+        let (heading, speed) = heading_and_speed(v, alpha);
         Ok(Segmentation {
             labels,
             static_idx,
