@@ -88,7 +88,7 @@ def estimate(
     imu: Optional[Mapping[str, Any]] = None,
     heading_prior_deg: Optional[float] = None,
     seed: int = 0,
-    cfar: str = "ca",
+    cfar: str = "doppler",
     first_frame: int = 0,
     threads: Optional[int] = None,
     axis_prior_deg: Optional[float] = None,
@@ -138,7 +138,7 @@ def bench(
     seed: Optional[int] = None,
     out: Union[str, PathLike, None] = None,
     threads: Optional[int] = None,
-    cfar: str = "ca",
+    cfar: str = "doppler",
 ) -> dict[str, Any]:
     """Run a bench suite with the built-in ``methods`` and your ``python_estimators``.
 

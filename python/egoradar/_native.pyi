@@ -99,7 +99,7 @@ def estimate(
     imu: Optional[Mapping[str, Any]] = None,
     heading_prior_deg: Optional[float] = None,
     seed: int = 0,
-    cfar: str = "ca",
+    cfar: str = "doppler",
     first_frame: int = 0,
     threads: Optional[int] = None,
     axis_prior_deg: Optional[float] = None,
@@ -115,5 +115,5 @@ def bench(
     seed: Optional[int] = None,
     out: Optional[_Path] = None,
     threads: Optional[int] = None,
-    cfar: str = "ca",
+    cfar: str = "doppler",
 ) -> dict[str, Any]: ...

@@ -260,19 +260,19 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "fe5de4f0e648fca2fc45a0d0a3cae4cb8e4d2b674cc16e2a3f8f1cf5b0152d3d",
+                "025afb7c826ef5ac140ac93598cc112bbb1924fbe56ac7535417ede866f2aba2",
             ),
             (
                 "results.json",
-                "90b6b25bb4384a31dbe1d37cbc8bb538b51e5e9259487b19acb75e0465d37961",
+                "dc536101209f823e16b6a3cefa8831bc2c9d789928ea6cb3e74a39e3830d81b1",
             ),
             (
                 "report.md",
-                "4a06f5382676555780884e9f3bcc94bd35207d8a3e0b2a132d9d8bf5e78ba4ff",
+                "3b1c0b9290b9fe1021cc927a22f00a442f50214022480e66ade12cb41ae0d4ed",
             ),
             (
                 "run.json",
-                "207321403ce424b0e04bf3177fdf3eb34d0ca350dad21aa478fd9260d964d46c",
+                "ee7f2ef612867a62af4183d39dbc8f76c7fc73f9ed4c074702b0a320c04439d9",
             ),
         ],
     );

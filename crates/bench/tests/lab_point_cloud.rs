@@ -22,8 +22,9 @@ struct Cloud {
     rd_median: f64,
 }
 
+/// The cloud with the cell-averaging detector along both axes (`--cfar ca`).
 fn cloud(profile: RealismProfile, frames: u64) -> Cloud {
-    cloud_with(profile, frames, CfarParams::default())
+    cloud_with(profile, frames, CfarParams::named("ca").unwrap())
 }
 
 fn cloud_with(profile: RealismProfile, frames: u64, cfar: CfarParams) -> Cloud {
@@ -113,9 +114,9 @@ fn the_lab_office_shows_its_clutter() {
     );
 }
 
-/// `--cfar doppler` (the range bin's noise floor instead of a range window) on the same frames:
+/// `--cfar doppler` (the default: the range bin's noise floor instead of a range window) on the same frames:
 /// the lab office's static scatterers are detected instead of masking each other — measured
-/// 41–45 per frame uncapped against the default detector's 6, 16–20 in the ideal world. A real
+/// 41–45 per frame uncapped against `ca`'s 6, 16–20 in the ideal world. A real
 /// IWR1843 indoors shows tens of points (TI's out-of-box demo caps its output at 100; a user
 /// reports 64 with two people in a room, TI E2E 1114543; docs/REALISM.md).
 #[test]

@@ -5,14 +5,16 @@
 //! agreement of movers' points — won, and `doppler-argmax` returned 2.09 m/s against
 //! 0.25 m/s as "ok" — before the window spans 0.25 s, when the confirmation counts in the score
 //! but does not yet decide the static set. Such a tie is now `Ambiguous` (docs/PHYSICS.md §5,
-//! score).
+//! score). The tie arose with the cell-averaging detector (`--cfar ca`, the default then),
+//! which saw the frame's few points; the default detector sees the corner's and the movers'
+//! more points, and the frame has no tie.
 
 use egoradar_bench::{RunOptions, embedded_suite, run_scene};
-use egoradar_estimator::NoEstimate;
+use egoradar_estimator::{CfarParams, FrontEndConfig, NoEstimate};
 use egoradar_scene::RealismProfile;
 
-#[test]
-fn a_tie_between_overlapping_groups_before_any_confirmation_is_ambiguous_not_guessed() {
+/// The first four frames of the lab world's `stress_movers_outnumber` with `cfar`.
+fn first_frames(cfar: CfarParams) -> Vec<egoradar_bench::ResultRow> {
     let mut entry = embedded_suite()
         .into_iter()
         .find(|e| e.name == "stress_movers_outnumber")
@@ -23,11 +25,22 @@ fn a_tie_between_overlapping_groups_before_any_confirmation_is_ambiguous_not_gue
         methods: methods.iter().map(|m| m.to_string()).collect(),
         // The window spans 0.25 s from the fourth frame on (10 frames/s).
         max_frames: Some(4),
+        front_end: FrontEndConfig {
+            cfar,
+            ..FrontEndConfig::default()
+        },
         ..Default::default()
     };
     let run = run_scene(&entry, &opts, &|_| {}).unwrap();
     assert_eq!(run.rows.len(), 4 * methods.len());
-    for r in &run.rows {
+    run.rows
+}
+
+#[test]
+fn a_tie_between_overlapping_groups_before_any_confirmation_is_ambiguous_not_guessed() {
+    let rows = first_frames(CfarParams::named("ca").unwrap());
+    let default_rows = first_frames(CfarParams::default());
+    for r in rows.iter().chain(&default_rows) {
         eprintln!(
             "frame {} {:15} {:?} {}",
             r.frame, r.method, r.speed_m_s, r.status
@@ -51,8 +64,7 @@ fn a_tie_between_overlapping_groups_before_any_confirmation_is_ambiguous_not_gue
     }
     .to_string();
     let prefix = &ambiguous[..ambiguous.find(':').unwrap()];
-    let frame2 = run
-        .rows
+    let frame2 = rows
         .iter()
         .find(|r| r.frame == 2 && r.method == "doppler-argmax")
         .unwrap();

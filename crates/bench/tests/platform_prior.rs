@@ -3,7 +3,7 @@
 //! redundant point for a planar fit, is estimated — and a reversing UGV is not refused.
 
 use egoradar_bench::{RunOptions, embedded_suite, load_scene, platform_prior, run_scene};
-use egoradar_estimator::MotionPrior;
+use egoradar_estimator::{CfarParams, FrontEndConfig, MotionPrior};
 
 fn entry(name: &str) -> egoradar_bench::SuiteEntry {
     embedded_suite()
@@ -24,7 +24,11 @@ fn a_ugv_gets_its_mount_axis_and_other_platforms_nothing() {
     }
 }
 
-/// (frames, frames estimated, MAE m/s) of `method` on embedded scene `name`.
+/// (frames, frames estimated, MAE m/s) of `method` on embedded scene `name`, with the
+/// cell-averaging detector (`--cfar ca`), with which a frame of `refl_2static_1dynamic` holds
+/// two static points. (With the default detector the paper's single-frame segmentation finds
+/// 3–5 "static" points per frame there and estimates 29 of 30 frames at 55 mm/s MAE, up to
+/// 75 mm/s off: measured, `egoradar bench --paper-segmentation`; the temporal one uses 2.)
 fn run(name: &str, method: &str, prior: bool) -> (usize, usize, f64) {
     run_with(name, method, prior, false)
 }
@@ -34,6 +38,10 @@ fn run_with(name: &str, method: &str, prior: bool, paper: bool) -> (usize, usize
         methods: vec![method.into()],
         platform_prior: prior,
         paper_segmentation: paper,
+        front_end: FrontEndConfig {
+            cfar: CfarParams::named("ca").unwrap(),
+            ..FrontEndConfig::default()
+        },
         ..Default::default()
     };
     let r = run_scene(&entry(name), &opts, &|_| {}).unwrap();

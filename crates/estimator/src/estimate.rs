@@ -377,6 +377,21 @@ pub enum NoEstimate {
         /// Signed speed along the prior (m/s).
         speed_m_s: f64,
     },
+    /// The fit's own speed σ is wider than a few Doppler bins `λ_eff/(2·L·T)`, the velocity
+    /// resolution of the frame it came from (`methods::MAX_SIGMA_BINS`): its geometry (few
+    /// points over a narrow spread) magnifies each point's Doppler error beyond what the
+    /// spectrum resolves, and the estimate says nothing a user could act on (measured, ideal
+    /// world, default detector: exactly determined pairs of `doppler-argmax` at σ 0.76–0.96
+    /// m/s, 1.5 m/s off).
+    #[error(
+        "the fit's speed σ {sigma_m_s:.4} m/s is wider than its limit of {limit_m_s:.4} m/s (a few Doppler bins): its points' geometry magnifies their Doppler error beyond the frame's velocity resolution"
+    )]
+    TooUncertain {
+        /// The fit's speed σ (m/s).
+        sigma_m_s: f64,
+        /// The limit (m/s).
+        limit_m_s: f64,
+    },
     /// The points' directions do not determine the velocity (message: `ill_conditioned`).
     #[error("{}", ill_conditioned(*.cond, *.limit))]
     IllConditioned {

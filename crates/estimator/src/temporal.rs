@@ -94,7 +94,7 @@ use std::collections::VecDeque;
 /// adopts it (`TemporalSegmenter::confirm_set`): two. One point can always be "confirmed" by a
 /// turn equal to its own azimuth residual; two objects agreeing on one turn are the check
 /// `crate::tangential` makes of a pair in one frame.
-pub(crate) const TURN_FREE_POINTS: usize = 2;
+pub(crate) const TURN_FREE_POINTS: usize = 3;
 
 /// Temporal segmentation settings (module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -538,8 +538,11 @@ impl TemporalSegmenter {
         let span = self.history.front().map(|r| t_s - r.t_s).unwrap_or(0.0);
         let mature = span >= tp.min_confirm_span_s;
         let margin = if mature { 0 } else { 1 };
-        // (A single unconfirmed point is no rival by the margin: it is where every frame
-        // starts.)
+        // (A single unconfirmed object is no rival by the margin: it is where every frame
+        // starts — an object, not a point: a car head-on is two or three detections, one
+        // object in the support.)
+        let objects_of =
+            |idx: &[usize]| support(points, idx, &vec![1; idx.len()], timing.range_bin_m, params);
         // Before then, a tie with a group that shares points with the winner but explains
         // others, and predicts some of their radial velocities differently by more than the
         // Doppler gate's width, is no better decided: the winner's extra inlier can be a
@@ -553,8 +556,8 @@ impl TemporalSegmenter {
                 .fold(0.0f64, f64::max)
         };
         if let Some(rival) = scored.iter().find(|h| {
-            let close =
-                h.score == best.score || (h.score + margin >= best.score && h.inliers.len() > 1);
+            let close = h.score == best.score
+                || (h.score + margin >= best.score && objects_of(&h.inliers) > 1);
             let disjoint = !h.inliers.iter().any(|i| best.inliers.contains(i));
             let tied_overlap = !mature
                 && h.score == best.score
@@ -595,8 +598,6 @@ impl TemporalSegmenter {
             .filter(|&(_, &c)| c || !mature)
             .map(|(&i, _)| i)
             .collect();
-        let objects_of =
-            |idx: &[usize]| support(points, idx, &vec![1; idx.len()], timing.range_bin_m, params);
         // Step 7, continuation: fewer confirmed objects than unknowns (with as many, step 6's
         // history redundancy holds), but the winner continues the track
         // (within the prediction's gate), no disjoint group has a redundant object set of its

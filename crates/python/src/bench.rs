@@ -153,7 +153,7 @@ fn py_methods(estimators: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<InProcess>
 /// reason), …], "out": path | None}`; rows are `results.json`'s. The GIL is released while
 /// the scenes run on `threads` workers (default: one per core); each callable takes it back.
 #[pyfunction]
-#[pyo3(signature = (suite=None, methods=None, python_estimators=None, frames=None, seed=None, out=None, threads=None, cfar="ca"))]
+#[pyo3(signature = (suite=None, methods=None, python_estimators=None, frames=None, seed=None, out=None, threads=None, cfar="doppler"))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn bench<'py>(
     py: Python<'py>,

@@ -170,7 +170,7 @@ fn outcome_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict
 /// Frames are numbered from `first_frame` (their times follow from it); `paper_segmentation`
 /// gives `radartrack` the paper's single-frame segmentation. The GIL is released.
 #[pyfunction]
-#[pyo3(signature = (adc, cfg, methods=None, imu=None, heading_prior_deg=None, seed=0, cfar="ca", first_frame=0, threads=None, axis_prior_deg=None, paper_segmentation=false))]
+#[pyo3(signature = (adc, cfg, methods=None, imu=None, heading_prior_deg=None, seed=0, cfar="doppler", first_frame=0, threads=None, axis_prior_deg=None, paper_segmentation=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn estimate<'py>(
     py: Python<'py>,

@@ -103,7 +103,7 @@ pub struct RunArgs {
     pub rerun: Option<PathBuf>,
     /// The front end's CFAR detector for every method (recorded in report.md and run.json;
     /// shards must agree to merge).
-    #[arg(long, value_enum, default_value_t = super::Cfar::Ca)]
+    #[arg(long, value_enum, default_value_t = super::Cfar::Doppler)]
     pub cfar: super::Cfar,
     /// Realism profile replacing every scene's `[realism] profile` (docs/REALISM.md).
     #[arg(long, value_enum)]

@@ -84,7 +84,7 @@ pub struct EstimateArgs {
     #[arg(long)]
     rerun: Option<PathBuf>,
     /// The front end's CFAR detector, shared by every method.
-    #[arg(long, value_enum, default_value_t = super::Cfar::Ca)]
+    #[arg(long, value_enum, default_value_t = super::Cfar::Doppler)]
     cfar: super::Cfar,
 }
 

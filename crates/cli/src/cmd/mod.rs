@@ -41,8 +41,7 @@ impl RealismArg {
 /// `--cfar`: the front end's detector, for every method alike.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Cfar {
-    /// Cell-averaging CFAR (the default).
-    #[default]
+    /// Cell-averaging CFAR along both axes.
     Ca,
     /// Ordered-statistic CFAR, rank 0.75 of the training cells: robust to strong neighbours
     /// (e.g. a reflector's own multipath images in a corridor), at the price of more detections.
@@ -51,7 +50,9 @@ pub enum Cfar {
     /// demo's pair of `cfarCfg` modes.
     Caso,
     /// Cell averaging along Doppler, and along range only the range bin's noise floor (the
-    /// median over Doppler): no range window for the static world's other scatterers to mask.
+    /// median over Doppler): no range window for the static world's other scatterers to mask
+    /// (the default).
+    #[default]
     Doppler,
 }
 

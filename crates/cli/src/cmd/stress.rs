@@ -58,7 +58,7 @@ pub struct StressArgs {
     #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=crate::cmd::MAX_JOBS))]
     pub jobs: Option<usize>,
     /// The front end's CFAR detector.
-    #[arg(long, value_enum, default_value_t = super::Cfar::Ca)]
+    #[arg(long, value_enum, default_value_t = super::Cfar::Doppler)]
     pub cfar: super::Cfar,
     /// Output folder.
     #[arg(long, default_value = "egoradar-stress")]

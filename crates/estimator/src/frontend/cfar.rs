@@ -74,7 +74,7 @@ impl Default for CfarParams {
     fn default() -> Self {
         CfarParams {
             kind: CfarKind::CellAveraging,
-            range_test: RangeTest::Both,
+            range_test: RangeTest::Off,
             guard_range: 2,
             train_range: 8,
             guard_doppler: 2,
@@ -158,7 +158,12 @@ pub(crate) fn is_local_max(map: &[f32], n_bins: usize, n_dop: usize, k: usize, d
 /// pre-screens: cells below half the threshold over the bin's noise floor are not tested
 /// (saves the neighbourhood test on noise; a CFAR noise estimate below half the floor is a
 /// rare fluctuation). With [`RangeTest::Off`] the floor is the range test, at the full
-/// threshold, and is required.
+/// threshold, and is required; so is `sidelobes`, the range window's sidelobe bound by bin
+/// distance ([`super::Window::sidelobe_bound`], circular over its length): a cell must also
+/// exceed the threshold over the range sidelobes its Doppler column's other cells can put
+/// into it, `Σ_j P(j, d)·S(k − j)`. Without a range window nothing else refuses a strong
+/// echo's far sidelobes, which stand above the median over Doppler wherever the thermal noise
+/// is below them (a noiseless frame: 35 dB over the floor 140 dB under the echo).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn detect(
     map: &[f32],
@@ -168,6 +173,7 @@ pub(crate) fn detect(
     k_hi: usize,
     p: &CfarParams,
     floor: Option<&[f32]>,
+    sidelobes: Option<&[f32]>,
     scratch: &mut Vec<f32>,
     out: &mut Vec<(usize, usize)>,
 ) {
@@ -175,8 +181,8 @@ pub(crate) fn detect(
     let k_hi = k_hi.min(n_bins);
     let floor_only = p.range_test == RangeTest::Off;
     assert!(
-        !floor_only || floor.is_some(),
-        "RangeTest::Off tests against the noise floor"
+        !floor_only || (floor.is_some() && sidelobes.is_some_and(|s| !s.is_empty())),
+        "RangeTest::Off tests against the noise floor and the range sidelobes"
     );
     let pre_scale = if floor_only { alpha } else { 0.5 * alpha };
     for k in k_lo..k_hi {
@@ -241,6 +247,18 @@ pub(crate) fn detect(
                     continue;
                 }
             }
+            if let (true, Some(s)) = (floor_only, sidelobes) {
+                let n_s = s.len() as isize;
+                let reach: f64 = (0..n_bins)
+                    .map(|j| {
+                        let m = (k as isize - j as isize).rem_euclid(n_s) as usize;
+                        map[j * n_dop + d] as f64 * s[m] as f64
+                    })
+                    .sum();
+                if cut as f64 <= alpha as f64 * reach {
+                    continue;
+                }
+            }
             out.push((k, d));
         }
     }
@@ -285,14 +303,27 @@ mod tests {
             out.clear();
             let p = CfarParams {
                 kind,
+                range_test: RangeTest::Both,
                 ..Default::default()
             };
-            detect(&map, nb, nd, 0, nb, &p, None, &mut Vec::new(), &mut out);
+            detect(
+                &map,
+                nb,
+                nd,
+                0,
+                nb,
+                &p,
+                None,
+                None,
+                &mut Vec::new(),
+                &mut out,
+            );
             assert_eq!(out, vec![(30, 5)], "{kind:?}");
         }
     }
 
-    /// `detect` over the whole map with the default parameters and `range_test`.
+    /// `detect` over the whole map with the default parameters and `range_test` (a Hann range
+    /// window's sidelobe bound).
     fn detect_with(
         map: &[f32],
         nb: usize,
@@ -305,7 +336,19 @@ mod tests {
             ..Default::default()
         };
         let mut out = Vec::new();
-        detect(map, nb, nd, 0, nb, &p, floor, &mut Vec::new(), &mut out);
+        let s = super::super::Window::Hann.sidelobe_bound(nb);
+        detect(
+            map,
+            nb,
+            nd,
+            0,
+            nb,
+            &p,
+            floor,
+            Some(&s),
+            &mut Vec::new(),
+            &mut out,
+        );
         out
     }
 

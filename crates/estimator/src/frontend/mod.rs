@@ -284,6 +284,8 @@ pub struct FrontEnd {
     doppler_fft: Arc<dyn Fft<f32>>,
     range_win: Vec<f32>,
     doppler_win: Vec<f32>,
+    /// The range window's sidelobe bound by bin distance (`Window::sidelobe_bound`).
+    range_sidelobes: Vec<f32>,
     layout: ArrayLayout,
     timing: Timing,
     buf: Vec<rustfft::num_complex::Complex<f32>>,
@@ -335,6 +337,7 @@ impl FrontEnd {
             cfg: cfg.clone(),
             range_win: settings.range_window.coefficients(shape.samples),
             doppler_win: settings.doppler_window.coefficients(shape.loops),
+            range_sidelobes: settings.range_window.sidelobe_bound(shape.samples),
             settings,
             shape,
             n_bins,

@@ -123,6 +123,7 @@ impl FrontEnd {
             self.bin_range.1,
             &self.settings.cfar,
             Some(&out.noise_floor),
+            Some(&self.range_sidelobes),
             &mut self.cfar_scratch,
             &mut self.cells,
         );

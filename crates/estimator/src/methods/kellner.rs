@@ -289,6 +289,7 @@ impl SpeedEstimator for Kellner {
             });
         }
         check_aliasing(speed, p.timing.max_velocity_m_s)?;
+        super::check_precision(vel.sigma_speed_m_s(), &p.timing)?;
         Ok(Estimate {
             speed_m_s: speed,
             sigma_speed_m_s: vel.sigma_speed_m_s(),

@@ -133,9 +133,11 @@ pub(crate) fn estimate_of_fit(
 ) -> Result<crate::estimate::Estimate, NoEstimate> {
     let (speed, heading) = speed_and_heading(fit.velocity_m_s, fit.model, prior, timing)?;
     let vel = fit.velocity();
+    let sigma = vel.sigma_speed_m_s();
+    check_precision(sigma, timing)?;
     Ok(crate::estimate::Estimate {
         speed_m_s: speed,
-        sigma_speed_m_s: vel.sigma_speed_m_s(),
+        sigma_speed_m_s: sigma,
         velocity: Some(vel),
         heading_rad: Some(heading),
         n_static,
@@ -145,6 +147,31 @@ pub(crate) fn estimate_of_fit(
             ..Default::default()
         },
     })
+}
+
+/// The widest speed σ a frame fit may report, in Doppler bins `λ_eff/(2·L·T)` (the bin:
+/// docs/PHYSICS.md §2): 3 bins, 0.145 m/s in the paper's configuration. A choice, not a
+/// derived figure; its measured effect (docs/SCENES.md, "Too uncertain to report"): in the
+/// ideal world with the default detector it refuses the exactly determined `doppler-argmax`
+/// pairs at σ 0.76–0.96 m/s that were 1.5 m/s off, while one bin refused accurate frames of a
+/// stop-and-reverse run (σ 0.054–0.08 m/s, 18 mm/s MAE).
+pub(crate) const MAX_SIGMA_BINS: f64 = 3.0;
+
+/// A frame fit's speed σ (m/s) must not exceed [`MAX_SIGMA_BINS`] Doppler bins
+/// ([`NoEstimate::TooUncertain`]). A σ that is not a number (no covariance) passes: the fit's
+/// other tests decide.
+pub(crate) fn check_precision(
+    sigma_speed_m_s: f64,
+    timing: &crate::frontend::Timing,
+) -> Result<(), NoEstimate> {
+    let limit = MAX_SIGMA_BINS * timing.velocity_bin_m_s;
+    if sigma_speed_m_s > limit {
+        return Err(NoEstimate::TooUncertain {
+            sigma_m_s: sigma_speed_m_s,
+            limit_m_s: limit,
+        });
+    }
+    Ok(())
 }
 
 /// Turn a signed speed `s` along heading `alpha` into (speed ≥ 0, heading). A negative `s`

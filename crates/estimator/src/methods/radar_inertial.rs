@@ -703,31 +703,56 @@ impl SpeedEstimator for RadarInertial {
         }
         self.last_frame_t_s = input.t_s;
         // The first radar method with a velocity; the first always sees every frame (its
-        // history depends on it). A fallback's fix is taken planar: `kellner`'s v_z on the
-        // hand-held scene is 45–60 mm/s off at a σ of 6–24 mm/s (its RANSAC fit over a few
-        // points at nearly one elevation), and the filter, whose v_z is still uncertain by
-        // decimetres per second early on, cannot gate it.
+        // history depends on it). Every fix is taken planar, v_z left to the IMU and the
+        // height hold: a 3-D fit's v_z reads the floor-bounce paths of the static points as
+        // points of the world (with the default detector, on the UAV and hand-held scenes,
+        // `doppler-lsq`'s v_z is 20 and 35 mm/s high in every frame, ≈ 0.1 of the horizontal
+        // speed, at a σ of 1–8 mm/s; docs/SCENES.md), and `kellner`'s v_z on the hand-held
+        // scene is 45–60 mm/s off at a σ of 6–24 mm/s (its RANSAC fit over a few points at
+        // nearly one elevation); the filter, whose v_z is still uncertain by decimetres per
+        // second early on, cannot gate either.
+        let mut veto = false;
         let fix = self.radar.iter_mut().enumerate().find_map(|(i, m)| {
-            m.estimate(input).ok().and_then(|e| {
+            let e = m
+                .estimate(input)
+                .map_err(|err| {
+                    veto |= i == 0
+                        && matches!(
+                            err,
+                            NoEstimate::AllDynamic { .. } | NoEstimate::Ambiguous { .. }
+                        );
+                })
+                .ok();
+            e.and_then(|e| {
                 e.velocity.map(|mut v| {
-                    if i > 0 && v.z_m_s.is_some() {
+                    if v.z_m_s.is_some() {
                         v.z_m_s = None;
                         for k in 0..3 {
                             v.covariance_m2_s2[2][k] = 0.0;
                             v.covariance_m2_s2[k][2] = 0.0;
                         }
                     }
-                    (v, e.n_static)
+                    (v, e.n_static, i)
                 })
             })
         });
-        match self.filter(input, fix)? {
+        // A fallback's fix (`kellner`, one frame alone) is gated by the innovation once the
+        // filter runs, but a start takes its fix unchecked: it does not start the filter where
+        // the first method's segmentation found no static group (all points dynamic, or two
+        // groups that tie) — on one corner and a car `kellner` then took the car, 1.24 m/s for
+        // 0.25 m/s, which the IMU carried for 25 frames.
+        let fix_for = |running: bool| {
+            fix.filter(|f| running || f.2 == 0 || !veto)
+                .map(|(v, n, _)| (v, n))
+        };
+        match self.filter(input, fix_for(self.state.is_some()))? {
             Outcome::Done(e) => Ok(*e),
             Outcome::Diverged => {
-                // The widened update could not be made either: start again from this fix.
+                // The widened update could not be made either: start again from this fix
+                // (the first method's).
                 self.state = None;
                 self.refusals = 0;
-                match self.filter(input, fix)? {
+                match self.filter(input, fix_for(false))? {
                     Outcome::Done(e) => Ok(*e),
                     // Not reached: a fresh start that cannot take its fix returns
                     // `ImuAligning` before any refusal is counted.

@@ -357,6 +357,7 @@ impl SpeedEstimator for RadarTrack {
         } else {
             sigma
         };
+        super::check_precision(sigma, &p.timing)?;
         let u = heading_unit(alpha);
         let mut cov = [[0.0; 3]; 3];
         for i in 0..2 {
