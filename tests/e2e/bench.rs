@@ -153,7 +153,11 @@ fn os_cfar_recovers_the_corridor_reflectors_that_ca_cfar_masks() {
     // keeps one corner (plus a wall glint beyond the 70° field), too few static points with the
     // heading unknown. OS-CFAR (rank 0.75) ignores the strong neighbours and keeps the corners.
     let t = tiny_suite(&["stress_corridor"]);
-    ok(&bench(t.path(), "ca", &["--methods", "doppler-lsq"]));
+    ok(&bench(
+        t.path(),
+        "ca",
+        &["--methods", "doppler-lsq", "--cfar", "ca"],
+    ));
     ok(&bench(
         t.path(),
         "os",
@@ -191,7 +195,7 @@ fn os_cfar_recovers_the_corridor_reflectors_that_ca_cfar_masks() {
 }
 
 /// `--cfar doppler` in a furnished room (docs/SCENES.md, "The detector"): the range window of
-/// the default CA-CFAR holds the other static scatterers at a static point's Doppler, so few
+/// CA-CFAR (`--cfar ca`, the default before Stop 21) holds the other static scatterers at a static point's Doppler, so few
 /// are detected and the temporal segmentation refuses most frames; the noise-floor range test
 /// detects them, and `radartrack` estimates every frame after the first within 20 mm/s.
 #[test]
@@ -244,7 +248,7 @@ fn the_doppler_detector_keeps_the_track_in_a_furnished_room() {
         serde_json::from_slice(&read(tmp.path().join("doppler/run.json"))).unwrap();
     assert_eq!(
         meta["detector"],
-        "CA-CFAR along Doppler (noise floor along range)"
+        "CA-CFAR along Doppler (noise floor and range sidelobes along range)"
     );
 }
 

@@ -194,7 +194,7 @@ fn estimate_writes_rows_and_mae() {
     let (a, b) = (speeds(&text), speeds(&os_text));
     assert_eq!(b.len(), 3);
     for (x, y) in a.iter().zip(&b) {
-        assert!((x - y).abs() < 1e-3, "CA {x} vs OS {y}");
+        assert!((x - y).abs() < 1e-3, "default {x} vs OS {y}");
     }
 }
 

@@ -268,11 +268,11 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
             ),
             (
                 "report.md",
-                "3b1c0b9290b9fe1021cc927a22f00a442f50214022480e66ade12cb41ae0d4ed",
+                "9f0010f430f454f4e9d3c045cab83ff3b0570c4ef832a71e08e6f99bafa82528",
             ),
             (
                 "run.json",
-                "ee7f2ef612867a62af4183d39dbc8f76c7fc73f9ed4c074702b0a320c04439d9",
+                "e30302434986bd362bcf67344c856b0c77a78338ab67126aa899d3d0e75a75cf",
             ),
         ],
     );

@@ -91,7 +91,7 @@ impl std::fmt::Debug for InProcess {
 pub(crate) const IN_PROCESS_NO_ESTIMATE: &str = "in-process: no estimate for this frame";
 
 /// A short name of a CFAR detector for reports: `CA-CFAR`, `OS-CFAR (rank 0.75)`,
-/// `CA-CFAR (smallest-of along range)` or `CA-CFAR along Doppler (noise floor along range)`.
+/// `CA-CFAR (smallest-of along range)` or `CA-CFAR along Doppler (noise floor and range sidelobes along range)`.
 pub fn detector_name(p: &egoradar_estimator::CfarParams) -> String {
     use egoradar_estimator::RangeTest;
     let kind = match p.kind {
@@ -107,7 +107,9 @@ pub fn detector_name(p: &egoradar_estimator::CfarParams) -> String {
             format!("{kind} (smallest-of along range)")
         }
         RangeTest::SmallestOf => format!("{kind} along Doppler, CA smallest-of along range"),
-        RangeTest::Off => format!("{kind} along Doppler (noise floor along range)"),
+        RangeTest::Off => {
+            format!("{kind} along Doppler (noise floor and range sidelobes along range)")
+        }
     }
 }
 

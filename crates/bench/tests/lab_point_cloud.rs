@@ -1,5 +1,5 @@
 //! The point cloud of `scenes/example_office.toml` in the lab world against the ideal one
-//! (issue #12): the default front end's CFAR detections per frame, uncapped and at the front
+//! (issue #12): the cell-averaging detector's (`ca`) detections per frame, uncapped and at the front
 //! end's default cap, and their spread in range and azimuth. Printed for docs/REALISM.md;
 //! asserted: the lab world shows its clutter — the range–Doppler map's typical cell holds more
 //! power, and detections reach ranges the ideal world has no scatterer at.
@@ -116,7 +116,7 @@ fn the_lab_office_shows_its_clutter() {
 
 /// `--cfar doppler` (the default: the range bin's noise floor instead of a range window) on the same frames:
 /// the lab office's static scatterers are detected instead of masking each other — measured
-/// 41–45 per frame uncapped against `ca`'s 6, 16–20 in the ideal world. A real
+/// 38–43 per frame uncapped (41–45 before the range-sidelobe test of Stop 21) against `ca`'s 6, 16–20 in the ideal world. A real
 /// IWR1843 indoors shows tens of points (TI's out-of-box demo caps its output at 100; a user
 /// reports 64 with two people in a room, TI E2E 1114543; docs/REALISM.md).
 #[test]

@@ -6,8 +6,8 @@
 //! 0.25 m/s as "ok" — before the window spans 0.25 s, when the confirmation counts in the score
 //! but does not yet decide the static set. Such a tie is now `Ambiguous` (docs/PHYSICS.md §5,
 //! score). The tie arose with the cell-averaging detector (`--cfar ca`, the default then),
-//! which saw the frame's few points; the default detector sees the corner's and the movers'
-//! more points, and the frame has no tie.
+//! which saw the frame's few points; the default detector sees more of the corner's and the
+//! movers' points, and its rows are held to the same bound (10 σ, at least 0.1 m/s).
 
 use egoradar_bench::{RunOptions, embedded_suite, run_scene};
 use egoradar_estimator::{CfarParams, FrontEndConfig, NoEstimate};

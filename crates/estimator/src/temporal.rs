@@ -79,8 +79,8 @@
 //!    start a track here, only continue one the confirmation or the start of the capture
 //!    began.
 //!
-//! Limits: a turn needs [`TURN_FREE_POINTS`] static objects that agree on it, so a single static
-//! object on a turning platform is not confirmed (a gyro would give the turn); a mover that travels parallel to the ego motion with the speed it would
+//! Limits: a turn needs [`TURN_FREE_POINTS`] static objects that agree on it, so one or two static
+//! objects on a turning platform are not confirmed (a gyro would give the turn); a mover that travels parallel to the ego motion with the speed it would
 //! need to look static (a car on the ego's axis, radar looking along it) is confirmed too,
 //! and against one static point the frame is ambiguous, as it truly is.
 
@@ -91,9 +91,11 @@ use crate::segment::{SegmentParams, Segmentation, candidates, segment, wrap_pi};
 use std::collections::VecDeque;
 
 /// Distinct objects ([`support`]) that must agree on a non-zero turn before the confirmation
-/// adopts it (`TemporalSegmenter::confirm_set`): two. One point can always be "confirmed" by a
-/// turn equal to its own azimuth residual; two objects agreeing on one turn are the check
-/// `crate::tangential` makes of a pair in one frame.
+/// adopts it (`TemporalSegmenter::confirm_set`): three. One point can always be "confirmed" by
+/// a turn equal to its own azimuth residual, and two by a wrong velocity whose lateral drift
+/// moves both azimuths alike: a corner and a head-on car, 4–5° over 0.3 s, absorbed by the turn
+/// (`refl_1static_1dynamic`, ideal world, default detector: 1.03–1.23 m/s off in 17 of 30
+/// frames with two; docs/PHYSICS.md §5).
 pub(crate) const TURN_FREE_POINTS: usize = 3;
 
 /// Temporal segmentation settings (module docs).

@@ -40,8 +40,8 @@ pub enum RangeTest {
     /// have (`docs/REALISM.md`, "The point cloud").
     SmallestOf,
     /// No range window: the cell must exceed the threshold over its range bin's noise floor
-    /// (the median over Doppler, [`crate::FrontEndProduct::noise_floor`]) and pass the Doppler
-    /// test. A moving radar's static world fills a narrow band of Doppler bins at every range,
+    /// (the median over Doppler, [`crate::FrontEndProduct::noise_floor`]) and over the range
+    /// sidelobes of its Doppler column's other cells ([`detect`]), and pass the Doppler test. A moving radar's static world fills a narrow band of Doppler bins at every range,
     /// so a range window at the same Doppler holds other static scatterers, which mask each
     /// other; the Doppler training cells beside that band hold noise as long as the band is
     /// narrower than the guard and training cells (the band's width is `v·(1 − cos θ_max)` over
@@ -89,10 +89,11 @@ impl CfarParams {
     pub const NAMES: [&'static str; 4] = ["ca", "os", "caso", "doppler"];
 
     /// The default parameters with the detector `name` ([`Self::NAMES`]): `ca` cell averaging
-    /// along both axes (the default); `os` ordered statistic along both ([`CfarKind::OS_DEFAULT`]);
+    /// along both axes (the default before Stop 21); `os` ordered statistic along both ([`CfarKind::OS_DEFAULT`]);
     /// `caso` cell averaging along Doppler and smallest-of along range
     /// ([`RangeTest::SmallestOf`], the TI mmWave SDK demo's pair); `doppler` cell averaging
-    /// along Doppler and the noise floor along range ([`RangeTest::Off`]).
+    /// along Doppler and the noise floor and range sidelobes along range ([`RangeTest::Off`], the
+    /// default).
     pub fn named(name: &str) -> Option<CfarParams> {
         let (kind, range_test) = match name {
             "ca" => (CfarKind::CellAveraging, RangeTest::Both),
@@ -159,9 +160,12 @@ pub(crate) fn is_local_max(map: &[f32], n_bins: usize, n_dop: usize, k: usize, d
 /// (saves the neighbourhood test on noise; a CFAR noise estimate below half the floor is a
 /// rare fluctuation). With [`RangeTest::Off`] the floor is the range test, at the full
 /// threshold, and is required; so is `sidelobes`, the range window's sidelobe bound by bin
-/// distance ([`super::Window::sidelobe_bound`], circular over its length): a cell must also
-/// exceed the threshold over the range sidelobes its Doppler column's other cells can put
-/// into it, `Σ_j P(j, d)·S(k − j)`. Without a range window nothing else refuses a strong
+/// distance ([`super::Window::sidelobe_bound`], circular over its length, at least the map's
+/// range bins): a cell must also exceed the threshold over the range sidelobes its Doppler
+/// column's other cells are expected to put into it, `Σ_j P(j, d)·S(k − j)` (an incoherent sum
+/// of each one's worst case; for real sampling the mirror images' leakage, at least as far
+/// away, is not counted). Rows of `map` outside those the front end computes (its range band
+/// and the training margin) are zero and count as no source. Without a range window nothing else refuses a strong
 /// echo's far sidelobes, which stand above the median over Doppler wherever the thermal noise
 /// is below them (a noiseless frame: 35 dB over the floor 140 dB under the echo).
 #[allow(clippy::too_many_arguments)]
@@ -181,8 +185,8 @@ pub(crate) fn detect(
     let k_hi = k_hi.min(n_bins);
     let floor_only = p.range_test == RangeTest::Off;
     assert!(
-        !floor_only || (floor.is_some() && sidelobes.is_some_and(|s| !s.is_empty())),
-        "RangeTest::Off tests against the noise floor and the range sidelobes"
+        !floor_only || (floor.is_some() && sidelobes.is_some_and(|s| s.len() >= n_bins)),
+        "RangeTest::Off tests against the noise floor and the range sidelobes (a bound over at least the map's range bins)"
     );
     let pre_scale = if floor_only { alpha } else { 0.5 * alpha };
     for k in k_lo..k_hi {
@@ -350,6 +354,33 @@ mod tests {
             &mut out,
         );
         out
+    }
+
+    /// The floor test's sidelobe bound: with a floor far below a strong echo's far range
+    /// sidelobes (a noiseless frame), a cell at half the Hann bound 60 bins from the echo is
+    /// refused, and a weak echo 30 dB over the bound (48 bins the other way round the circle)
+    /// is kept, as is the strong one.
+    #[test]
+    fn the_floor_test_refuses_a_strong_echo_s_far_sidelobe_and_keeps_a_weak_echo() {
+        let (nb, nd) = (128, 32);
+        let s = super::super::Window::Hann.sidelobe_bound(nb);
+        let mut map = vec![1e-6f32; nb * nd];
+        let p0 = 1e12f64;
+        map[20 * nd + 5] = p0 as f32;
+        let sidelobe = (0.5 * p0 * s[60] as f64) as f32;
+        let weak = (1e3 * p0 * s[48] as f64) as f32;
+        map[80 * nd + 5] = sidelobe;
+        map[100 * nd + 5] = weak;
+        // Both far over the floor (1e-6): the floor test alone would pass them.
+        assert!(
+            sidelobe > 1e3 * 1e-6 && weak > 1e3 * sidelobe,
+            "{sidelobe} {weak}"
+        );
+        let floor = vec![1e-6f32; nb];
+        assert_eq!(
+            detect_with(&map, nb, nd, RangeTest::Off, Some(&floor)),
+            vec![(20, 5), (100, 5)]
+        );
     }
 
     /// A moving radar's static world: scatterers every 4 range bins in one Doppler column, on

@@ -67,6 +67,9 @@ impl Window {
     /// minimum), evaluated here on a 16× zero-padded DFT of the coefficients.
     pub fn sidelobe_bound(self, n: usize) -> Vec<f32> {
         const OVER: usize = 16;
+        if n == 0 {
+            return Vec::new();
+        }
         let w = self.coefficients(n);
         let m_len = OVER * n;
         // |W(f)|² at f = i/OVER bins, i in 0..m_len (the DTFT is n-periodic in bins).

@@ -151,7 +151,7 @@ pub(crate) fn estimate_of_fit(
 
 /// The widest speed σ a frame fit may report, in Doppler bins `λ_eff/(2·L·T)` (the bin:
 /// docs/PHYSICS.md §2): 3 bins, 0.145 m/s in the paper's configuration. A choice, not a
-/// derived figure; its measured effect (docs/SCENES.md, "Too uncertain to report"): in the
+/// derived figure; its measured effect (docs/PHYSICS.md §5, *Precision*): in the
 /// ideal world with the default detector it refuses the exactly determined `doppler-argmax`
 /// pairs at σ 0.76–0.96 m/s that were 1.5 m/s off, while one bin refused accurate frames of a
 /// stop-and-reverse run (σ 0.054–0.08 m/s, 18 mm/s MAE).

@@ -39,9 +39,9 @@
 //! `x̄ = Φ̄x + ū` (time-weighted trapezoid over the frame's span, the ends interpolated) and the
 //! radar fix `z = H_v x̄ + e` is a linear measurement of the state, `H = H_vΦ̄`:
 //! `K = PHᵀ(HPHᵀ + R)⁻¹`, Joseph form for the covariance. `R` is the fix's covariance plus a
-//! model allowance of (1 mm/s)² per axis and the process noise inside the frame. A planar fix
-//! (v_z not observed) measures v_x, v_y only and leaves v_z and h as consider states
-//! ([`update`]). After every update γ is projected back onto |γ| = g ([`project_gravity`]).
+//! model allowance of (1 mm/s)² per axis and the process noise inside the frame. Every fix is
+//! taken planar (a 3-D fit's v_z reads the floor-bounce paths: the reasons in `estimate`): it
+//! measures v_x, v_y only and leaves v_z and h as consider states ([`update`]). After every update γ is projected back onto |γ| = g ([`project_gravity`]).
 //! Then the height-hold prior: the frame mean of h is 0 ± `height_sigma_m` (0.1 m) — the
 //! platform holds its height (a hovering UAV, a hand-held device, a UGV on its floor); with
 //! the IMU's integration this fixes v_z, which no planar radar fix observes, with an error
@@ -57,7 +57,9 @@
 //! (dof = rows) is not used; at the third in a row the prediction, not the fixes, is taken
 //! to have drifted: the velocity's covariance is widened by the innovation and the fix is
 //! used (gravity, bias and height keep what they know). Only an update that cannot be made
-//! at all restarts the filter from the current fix. A frame without a fix (the radar method
+//! at all restarts the filter from the current fix. The fallback method's fix is not used
+//! where the first method's segmentation found no static group (all points dynamic, or a
+//! tie): the fallback's single-frame consensus is then a mover's. A frame without a fix (the radar method
 //! gave none, the frame was zero-filled or dropped) is the prediction, with its grown
 //! covariance. Before the start there is no estimate (`imu aligning`). A new capture (time
 //! going back, another first IMU sample) starts afresh.
@@ -736,23 +738,19 @@ impl SpeedEstimator for RadarInertial {
                 })
             })
         });
-        // A fallback's fix (`kellner`, one frame alone) is gated by the innovation once the
-        // filter runs, but a start takes its fix unchecked: it does not start the filter where
-        // the first method's segmentation found no static group (all points dynamic, or two
-        // groups that tie) — on one corner and a car `kellner` then took the car, 1.24 m/s for
-        // 0.25 m/s, which the IMU carried for 25 frames.
-        let fix_for = |running: bool| {
-            fix.filter(|f| running || f.2 == 0 || !veto)
-                .map(|(v, n, _)| (v, n))
-        };
-        match self.filter(input, fix_for(self.state.is_some()))? {
+        // A fallback's fix (`kellner`, one frame alone) is not used where the first method's
+        // segmentation found no static group (all points dynamic, or two groups that tie):
+        // there `kellner` takes the largest consensus, a mover's — on one corner and a car,
+        // 1.24 m/s for 0.25 m/s, which as a start the IMU carried for 25 frames, and which as
+        // an update three refusals in a row would force in.
+        let fix = fix.filter(|f| f.2 == 0 || !veto).map(|(v, n, _)| (v, n));
+        match self.filter(input, fix)? {
             Outcome::Done(e) => Ok(*e),
             Outcome::Diverged => {
-                // The widened update could not be made either: start again from this fix
-                // (the first method's).
+                // The widened update could not be made either: start again from this fix.
                 self.state = None;
                 self.refusals = 0;
-                match self.filter(input, fix_for(false))? {
+                match self.filter(input, fix)? {
                     Outcome::Done(e) => Ok(*e),
                     // Not reached: a fresh start that cannot take its fix returns
                     // `ImuAligning` before any refusal is counted.
