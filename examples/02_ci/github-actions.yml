@@ -36,7 +36,7 @@ jobs:
         run: |
           BASELINE=()
           if [ -f baseline/results.csv ]; then BASELINE=(--baseline baseline); fi
-          egoradar/target/release/egoradar bench \
+          egoradar/target/release/egoradar bench --realism ideal \
             --external "mine=python3 egoradar/examples/01_external_estimator/naive_doppler.py" \
             --limits egoradar/examples/02_ci/paper_limits.toml \
             --junit egoradar-junit.xml \

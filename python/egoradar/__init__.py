@@ -139,10 +139,13 @@ def bench(
     out: Union[str, PathLike, None] = None,
     threads: Optional[int] = None,
     cfar: str = "doppler",
+    realism: Optional[str] = None,
 ) -> dict[str, Any]:
     """Run a bench suite with the built-in ``methods`` and your ``python_estimators``.
 
-    ``suite`` is ``None`` (the embedded paper suite) or a folder of scene files.
+    ``suite`` is ``None`` (the embedded paper suite) or a folder of scene files. ``realism``
+    (``"ideal"`` or ``"lab"``) replaces every scene's profile; the embedded suite runs in
+    ``"lab"`` unless it is given.
     ``python_estimators`` maps a name to ``f(adc_frame, cfg)``, called in-process on every frame
     (complex64 ``[loop, chirp, rx, sample]``) beside the built-ins; it returns ``None`` (no
     estimate) or a dict with ``speed_m_s`` and optionally ``velocity_m_s`` (radar frame) and
@@ -151,5 +154,5 @@ def bench(
     (rows as in ``results.json``).
     """
     return _native.bench(
-        suite, methods, dict(python_estimators or {}), frames, seed, out, threads, cfar
+        suite, methods, dict(python_estimators or {}), frames, seed, out, threads, cfar, realism
     )

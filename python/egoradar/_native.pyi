@@ -116,4 +116,5 @@ def bench(
     out: Optional[_Path] = None,
     threads: Optional[int] = None,
     cfar: str = "doppler",
+    realism: Optional[str] = None,
 ) -> dict[str, Any]: ...

@@ -80,3 +80,15 @@ def test_bad_estimators_and_suites(small_suite, tmp_path):
     with pytest.raises(egoradar.InputError, match="broken"):
         egoradar.bench(small_suite, frames=1, out=tmp_path / "never")
     assert not (tmp_path / "never").exists()
+
+
+def test_realism_replaces_the_scenes_profile_and_is_checked(small_suite):
+    # realism= is the CLI's --realism: the lab world changes the frames, so the estimates move.
+    ideal = egoradar.bench(small_suite, methods="doppler-argmax", frames=1, seed=2)
+    lab = egoradar.bench(small_suite, methods="doppler-argmax", frames=1, seed=2, realism="lab")
+    assert len(ideal["rows"]) == len(lab["rows"]) > 0
+    assert any(a["speed_m_s"] != b["speed_m_s"] for a, b in zip(ideal["rows"], lab["rows"]))
+    same = egoradar.bench(small_suite, methods="doppler-argmax", frames=1, seed=2, realism="ideal")
+    assert [r["speed_m_s"] for r in same["rows"]] == [r["speed_m_s"] for r in ideal["rows"]]
+    with pytest.raises(egoradar.InputError, match="realism: unknown \"xx\" \\(known: ideal, lab\\)"):
+        egoradar.bench(small_suite, frames=1, realism="xx")

@@ -407,6 +407,53 @@ fn embedded_suite_runs_outside_the_repo() {
     let r = rows(cwd.path().join("egoradar-report/results.csv"));
     assert_eq!(r.len(), 22);
     assert!(r.iter().all(|r| r["method"] == "doppler-argmax"));
+    // The paper suite's default world is the lab one (issue #12); `--realism ideal` gives the
+    // scene files' own, and a folder suite keeps its files' profile.
+    let realism = |dir: &str| -> serde_json::Value {
+        serde_json::from_slice::<serde_json::Value>(&read(cwd.path().join(dir).join("run.json")))
+            .unwrap()["realism"]
+            .clone()
+    };
+    assert!(
+        report.contains("Realism: lab ("),
+        "{}",
+        report.lines().take(8).collect::<Vec<_>>().join("\n")
+    );
+    assert!(
+        realism("egoradar-report")
+            .as_str()
+            .is_some_and(|s| s.starts_with("lab (")),
+        "{}",
+        realism("egoradar-report")
+    );
+    let ideal = egoradar_in(
+        cwd.path(),
+        &[
+            "bench",
+            "--frames",
+            "1",
+            "--methods",
+            "doppler-argmax",
+            "--realism",
+            "ideal",
+            "--out",
+            "ideal",
+        ],
+    );
+    ok(&ideal);
+    assert!(
+        realism("ideal")
+            .as_str()
+            .is_some_and(|s| s.starts_with("ideal")),
+        "{}",
+        realism("ideal")
+    );
+    let differ = rows(cwd.path().join("ideal/results.csv"))
+        .iter()
+        .zip(&r)
+        .filter(|(a, b)| a["speed_m_s"] != b["speed_m_s"])
+        .count();
+    assert!(differ > 11, "{differ} of 22 rows differ between the worlds");
 }
 
 fn naive_command() -> String {

@@ -98,6 +98,8 @@ fn the_example_limits_pass_on_the_paper_suite_and_a_tightened_bound_fails_by_nam
             t.path(),
             &[
                 "bench",
+                "--realism",
+                "ideal",
                 "--frames",
                 "2",
                 "--external",

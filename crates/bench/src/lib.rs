@@ -35,7 +35,8 @@ mod verdict;
 
 // Suites and scenes.
 pub use suite::{
-    Origin, SuiteEntry, SuiteError, embedded_suite, folder_suite, shard as shard_suite,
+    Origin, PAPER_SUITE_REALISM, SuiteEntry, SuiteError, embedded_suite, folder_suite,
+    shard as shard_suite,
 };
 
 // Running a suite: validation up front, one scene at a time, in-process methods.

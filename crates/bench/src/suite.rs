@@ -94,6 +94,13 @@ fn normalize(p: &Path) -> PathBuf {
     out
 }
 
+/// The realism profile in which `egoradar bench` and the Python package's `bench` run the
+/// embedded paper suite when the user names none (`--realism`, `realism=`): the lab world,
+/// "the default of the paper suite" (issue #12; docs/REALISM.md). The scene files keep their
+/// own `[realism]` (ideal), so [`embedded_suite`] alone, a folder copy of the suite and the
+/// library's tests run them as written; `--realism ideal` gives the ideal world's suite.
+pub const PAPER_SUITE_REALISM: egoradar_scene::RealismProfile = egoradar_scene::RealismProfile::Lab;
+
 /// The embedded default suite, sorted by name.
 pub fn embedded_suite() -> Vec<SuiteEntry> {
     let mut v: Vec<SuiteEntry> = embedded::EMBEDDED_SCENES

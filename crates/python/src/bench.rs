@@ -153,7 +153,7 @@ fn py_methods(estimators: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<InProcess>
 /// reason), …], "out": path | None}`; rows are `results.json`'s. The GIL is released while
 /// the scenes run on `threads` workers (default: one per core); each callable takes it back.
 #[pyfunction]
-#[pyo3(signature = (suite=None, methods=None, python_estimators=None, frames=None, seed=None, out=None, threads=None, cfar="doppler"))]
+#[pyo3(signature = (suite=None, methods=None, python_estimators=None, frames=None, seed=None, out=None, threads=None, cfar="doppler", realism=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn bench<'py>(
     py: Python<'py>,
@@ -165,6 +165,7 @@ pub(crate) fn bench<'py>(
     out: Option<PathBuf>,
     threads: Option<usize>,
     cfar: &str,
+    realism: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let builtins: Vec<String> = match methods {
         Some(m) if !m.is_none() => crate::estimate::method_names(m)?,
@@ -177,10 +178,29 @@ pub(crate) fn bench<'py>(
     if frames == Some(0) {
         return Err(input("frames: must be at least 1"));
     }
-    let (entries, suite_name): (Vec<SuiteEntry>, String) = match &suite {
+    let (mut entries, suite_name): (Vec<SuiteEntry>, String) = match &suite {
         Some(d) => (folder_suite(d).map_err(input)?, d.display().to_string()),
         None => (embedded_suite(), "embedded paper suite".into()),
     };
+    // As the CLI's `--realism`: the embedded paper suite runs in the lab world unless named.
+    let realism = match realism {
+        None => None,
+        Some("ideal") => Some(egoradar_scene::RealismProfile::Ideal),
+        Some("lab") => Some(egoradar_scene::RealismProfile::Lab),
+        Some(other) => {
+            return Err(input(format!(
+                "realism: unknown {other:?} (known: ideal, lab)"
+            )));
+        }
+    }
+    .or_else(|| {
+        suite
+            .is_none()
+            .then_some(egoradar_bench::PAPER_SUITE_REALISM)
+    });
+    for e in &mut entries {
+        e.realism = realism;
+    }
     let fe = crate::estimate::front_end(cfar)?;
     let pool = crate::pool(threads)?;
     let check = py
@@ -197,7 +217,7 @@ pub(crate) fn bench<'py>(
         shard: None,
         prior: None,
         segmentation: None,
-        realism: None,
+        realism: realism.map(|p| egoradar_scene::Realism::of_profile(p).describe()),
     };
     let opts = RunOptions {
         methods: builtins,

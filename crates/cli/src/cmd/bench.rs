@@ -105,7 +105,8 @@ pub struct RunArgs {
     /// shards must agree to merge).
     #[arg(long, value_enum, default_value_t = super::Cfar::Doppler)]
     pub cfar: super::Cfar,
-    /// Realism profile replacing every scene's `[realism] profile` (docs/REALISM.md).
+    /// Realism profile replacing every scene's `[realism] profile` (docs/REALISM.md); the
+    /// embedded paper suite runs in `lab` unless this says otherwise.
     #[arg(long, value_enum)]
     pub realism: Option<super::RealismArg>,
     /// Run the lab realism's error budget instead of the suite: the UGV "3 static" scene and
@@ -243,8 +244,14 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         Some(d) => (folder_suite(d)?, d.display().to_string()),
         None => (embedded_suite(), "embedded paper suite".into()),
     };
+    // The embedded paper suite runs in the lab world unless `--realism` says otherwise.
+    let realism = r.realism.map(|p| p.profile()).or_else(|| {
+        r.suite_dir
+            .is_none()
+            .then_some(egoradar_bench::PAPER_SUITE_REALISM)
+    });
     for e in &mut entries {
-        e.realism = r.realism.map(|p| p.profile());
+        e.realism = realism;
     }
     let shard_spec = r.shard.as_deref().map(parse_shard).transpose()?;
     if let Some(0) = r.frames {
@@ -275,9 +282,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         segmentation: r
             .paper_segmentation
             .then(|| egoradar_bench::PAPER_SEGMENTATION_TEXT.to_string()),
-        realism: r
-            .realism
-            .map(|p| egoradar_scene::Realism::of_profile(p.profile()).describe()),
+        realism: realism.map(|p| egoradar_scene::Realism::of_profile(p).describe()),
     };
     let pre_meta = check.meta(&plan, Vec::new(), Vec::new());
     // The limits file and the baseline are checked before anything runs.
