@@ -41,8 +41,9 @@ pub enum RangeTest {
     SmallestOf,
     /// No range window: the cell must exceed the threshold over its range bin's noise floor
     /// (the median over Doppler, [`crate::FrontEndProduct::noise_floor`]) and over the range
-    /// sidelobes of its Doppler column's other cells ([`detect`]), and pass the Doppler test. A moving radar's static world fills a narrow band of Doppler bins at every range,
-    /// so a range window at the same Doppler holds other static scatterers, which mask each
+    /// sidelobes of its Doppler column's other cells (docs/PHYSICS.md §6), and pass the
+    /// Doppler test. A moving radar's static world fills a narrow band of Doppler bins at every
+    /// range, so a range window at the same Doppler holds other static scatterers, which mask each
     /// other; the Doppler training cells beside that band hold noise as long as the band is
     /// narrower than the guard and training cells (the band's width is `v·(1 − cos θ_max)` over
     /// the bin width: 3 bins at 0.25 m/s and ±60° for the paper's configuration; at higher speeds

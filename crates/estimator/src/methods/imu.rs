@@ -19,7 +19,7 @@
 //! **Initialisation** (the unknowns are v0 and the tilt of γ; g is the known local gravity,
 //! default 9.80665 m/s²):
 //! * [`ImuInit::Radar`] (default, what the bench runs): velocity fixes `v̂_k` from a radar method
-//!   (`doppler-lsq`, else `kellner`) on the first frames give `u_k = ΔR(t_k)·v̂_k − F̄_k = v0 + γ·τ_k`
+//!   (`doppler-lsq`, else `doppler-interp`, else `kellner`) on the first frames give `u_k = ΔR(t_k)·v̂_k − F̄_k = v0 + γ·τ_k`
 //!   by (1); least squares per horizontal axis of B0 (intercept v0, slope γ) — in-motion
 //!   alignment by velocity matching. `γ_z = −√(g² − γ_x² − γ_y²)` and `v0_z` follows from the z
 //!   components with that slope (the radar's planar fits say v_z = 0: right for a UGV, the mean
@@ -125,13 +125,13 @@ pub struct ImuIntegration {
 }
 
 impl ImuIntegration {
-    /// Initialised from the radar's own first fixes (`doppler-lsq`, else `kellner` seeded with
-    /// `seed`).
+    /// Initialised from the radar's own first fixes (`doppler-lsq`, else `doppler-interp`, else
+    /// `kellner` seeded with `seed`: [`crate::methods::radar_inertial::RadarInertial::new`]'s
+    /// chain).
     pub fn radar_aided(seed: u64) -> Self {
-        Self::new(ImuInit::Radar(vec![
-            Box::new(crate::methods::doppler_lsq::DopplerLsq::default()),
-            Box::new(crate::methods::kellner::Kellner::new(seed)),
-        ]))
+        Self::new(ImuInit::Radar(crate::methods::radar_inertial::fix_chain(
+            seed,
+        )))
     }
 
     /// Initialised from a known velocity at the first IMU sample (radar frame, m/s).

@@ -217,6 +217,24 @@ struct State {
     p: MS,
 }
 
+/// The radar methods whose fixes `radar-inertial` fuses and the `imu` baseline aligns with, in
+/// order (the first that gives a velocity on a frame): `doppler-lsq`, else `doppler-interp`,
+/// else `kellner` seeded with `seed`. `doppler-interp` is second since Stop 21: in the lab world
+/// with the default detector `doppler-lsq` refuses most frames (its residuals beyond its σ
+/// among the extended objects' points), and `kellner`'s fixes in the sub-Doppler band are
+/// bin-quantised (15–28 mm/s off at 15–28 mm/s); measured, lab world, `radar-inertial` MAE:
+/// 15 mm/s run 7.26 → 0.32 mm/s, UAV 12.47 → 9.61, "3 static" 0.50 → 0.32 (19 → 25 of 30
+/// frames); the ideal world's unchanged to 0.03 mm/s.
+pub(crate) fn fix_chain(seed: u64) -> Vec<Box<dyn SpeedEstimator>> {
+    vec![
+        Box::new(crate::methods::doppler_lsq::DopplerLsq::default()),
+        Box::new(crate::methods::doppler::DopplerBaseline::new(
+            crate::methods::doppler::DopplerKind::Quinn2,
+        )),
+        Box::new(crate::methods::kellner::Kellner::new(seed)),
+    ]
+}
+
 /// The radar-inertial filter.
 pub struct RadarInertial {
     /// Its settings.
@@ -244,16 +262,10 @@ impl std::fmt::Debug for RadarInertial {
 }
 
 impl RadarInertial {
-    /// With the fixes of `doppler-lsq`, else `kellner` seeded with `seed` (the methods the
-    /// `imu` baseline aligns with), and the default settings.
+    /// With the fixes of `doppler-lsq`, else `doppler-interp`, else `kellner` (`fix_chain`; the
+    /// methods the `imu` baseline aligns with), and the default settings.
     pub fn new(seed: u64) -> Self {
-        Self::with_radar(
-            vec![
-                Box::new(crate::methods::doppler_lsq::DopplerLsq::default()),
-                Box::new(crate::methods::kellner::Kellner::new(seed)),
-            ],
-            RadarInertialParams::default(),
-        )
+        Self::with_radar(fix_chain(seed), RadarInertialParams::default())
     }
 
     /// With these radar methods (the first that gives a velocity on a frame is used) and
@@ -738,11 +750,11 @@ impl SpeedEstimator for RadarInertial {
                 })
             })
         });
-        // A fallback's fix (`kellner`, one frame alone) is not used where the first method's
-        // segmentation found no static group (all points dynamic, or two groups that tie):
-        // there `kellner` takes the largest consensus, a mover's — on one corner and a car,
-        // 1.24 m/s for 0.25 m/s, which as a start the IMU carried for 25 frames, and which as
-        // an update three refusals in a row would force in.
+        // A fallback's fix (`doppler-interp`'s, or `kellner`'s from one frame alone) is not used
+        // where the first method's segmentation found no static group (all points dynamic, or
+        // two groups that tie): there `kellner` takes the largest consensus, a mover's — on one
+        // corner and a car, 1.24 m/s for 0.25 m/s, which as a start the IMU carried for 25
+        // frames, and which as an update three refusals in a row would force in.
         let fix = fix.filter(|f| f.2 == 0 || !veto).map(|(v, n, _)| (v, n));
         match self.filter(input, fix)? {
             Outcome::Done(e) => Ok(*e),
