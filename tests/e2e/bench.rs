@@ -409,23 +409,24 @@ fn embedded_suite_runs_outside_the_repo() {
     assert!(r.iter().all(|r| r["method"] == "doppler-argmax"));
     // The paper suite's default world is the lab one (issue #12); `--realism ideal` gives the
     // scene files' own, and a folder suite keeps its files' profile.
-    let realism = |dir: &str| -> serde_json::Value {
-        serde_json::from_slice::<serde_json::Value>(&read(cwd.path().join(dir).join("run.json")))
-            .unwrap()["realism"]
-            .clone()
+    // run.json's realism of the run in `dir` starts with `profile`.
+    let realism_is = |dir: &str, profile: &str| {
+        let v = serde_json::from_slice::<serde_json::Value>(&read(
+            cwd.path().join(dir).join("run.json"),
+        ))
+        .unwrap()["realism"]
+            .clone();
+        assert!(
+            v.as_str().is_some_and(|s| s.starts_with(profile)),
+            "{dir}: {v}"
+        );
     };
     assert!(
         report.contains("Realism: lab ("),
         "{}",
         report.lines().take(8).collect::<Vec<_>>().join("\n")
     );
-    assert!(
-        realism("egoradar-report")
-            .as_str()
-            .is_some_and(|s| s.starts_with("lab (")),
-        "{}",
-        realism("egoradar-report")
-    );
+    realism_is("egoradar-report", "lab (");
     let ideal = egoradar_in(
         cwd.path(),
         &[
@@ -441,13 +442,7 @@ fn embedded_suite_runs_outside_the_repo() {
         ],
     );
     ok(&ideal);
-    assert!(
-        realism("ideal")
-            .as_str()
-            .is_some_and(|s| s.starts_with("ideal")),
-        "{}",
-        realism("ideal")
-    );
+    realism_is("ideal", "ideal");
     let differ = rows(cwd.path().join("ideal/results.csv"))
         .iter()
         .zip(&r)

@@ -137,21 +137,22 @@ mod tests {
             .norm()
     }
 
+    /// `n` samples of a unit tone at `f` cycles per `n` samples.
+    fn tone(n: usize, f: f64) -> Vec<Complex64> {
+        (0..n)
+            .map(|i| {
+                Complex64::from_polar(1.0, 2.0 * std::f64::consts::PI * f * i as f64 / n as f64)
+            })
+            .collect()
+    }
+
     #[test]
     fn interpolators_recover_fractional_bins() {
         let n = 256;
         for win in [Window::Rectangular, Window::Hann] {
             let w = win.coefficients(n);
             for &delta in &[-0.45, -0.2, 0.0, 0.13, 0.37] {
-                let f = 40.0 + delta;
-                let x: Vec<Complex64> = (0..n)
-                    .map(|i| {
-                        Complex64::from_polar(
-                            1.0,
-                            2.0 * std::f64::consts::PI * f * i as f64 / n as f64,
-                        )
-                    })
-                    .collect();
+                let x = tone(n, 40.0 + delta);
                 let m = |k: f64| dft_mag(&x, &w, k);
                 let est = win.interpolate_peak(m(39.0), m(40.0), m(41.0));
                 // Grandke's Hann formula is exact in the large-N limit; residual O(1/N²).
@@ -175,14 +176,7 @@ mod tests {
         // Every tone's cells stay within the bound, relative to the tone's strongest cell.
         let w = Window::Hann.coefficients(n);
         for &f0 in &[10.0, 10.2, 10.5, 17.77, 30.49] {
-            let x: Vec<Complex64> = (0..n)
-                .map(|i| {
-                    Complex64::from_polar(
-                        1.0,
-                        2.0 * std::f64::consts::PI * f0 * i as f64 / n as f64,
-                    )
-                })
-                .collect();
+            let x = tone(n, f0);
             let p: Vec<f64> = (0..n).map(|k| dft_mag(&x, &w, k as f64).powi(2)).collect();
             let kmax = (0..n).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap();
             for k in 0..n {
