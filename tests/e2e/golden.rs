@@ -260,15 +260,15 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "025afb7c826ef5ac140ac93598cc112bbb1924fbe56ac7535417ede866f2aba2",
+                "6a39368077fb04272e19fa51f464a74eaafc948653f6ea07fcb8f5ccce89a248",
             ),
             (
                 "results.json",
-                "dc536101209f823e16b6a3cefa8831bc2c9d789928ea6cb3e74a39e3830d81b1",
+                "88dbd6001e00381b63a5dbdd3f6d18b9fbd846267b7b7d584ee08e105f206622",
             ),
             (
                 "report.md",
-                "9f0010f430f454f4e9d3c045cab83ff3b0570c4ef832a71e08e6f99bafa82528",
+                "b87ed1d2997d996fcc14cbc758886a6ede948d203324ca0804b624d229b5083e",
             ),
             (
                 "run.json",

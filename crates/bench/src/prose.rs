@@ -100,14 +100,14 @@ pub(crate) fn methods_section(methods: &[String]) -> String {
             }
             "imu" => {
                 "strap-down integration of the co-located IMU, initialised in motion as a user would: over the first 0.5 s (≥ 3 fixes) \
-                      the velocity fixes of `doppler-lsq` (else `kellner`) give the initial velocity and, by least squares against the \
+                      the velocity fixes of `doppler-lsq` (else `doppler-interp`, else `kellner`) give the initial velocity and, by least squares against the \
                       gyro-rotated specific-force integral, the gravity direction — no rest needed. After that window it never uses the \
                       radar again, so its error is inertial drift (tilt g·δ·t, accelerometer bias b·t, gyro bias ½·g·b·t²); frames in the \
                       window have no estimate (status `imu aligning`), which lowers its coverage"
             }
             "radar-inertial" => {
                 "a Kalman filter over the IMU (every sample: gyro-rotated velocity, gravity in body axes, accelerometer bias, \
-                      height) updated with each frame's `doppler-lsq` (else `kellner`, taken planar) velocity as the frame mean it is; \
+                      height) updated with each frame's `doppler-lsq` (else `doppler-interp`, else `kellner`; taken planar) velocity as the frame mean it is; \
                       v_z, which a planar fix does not see, comes from the IMU and a height-hold prior (the frame-mean height since the \
                       start is 0 ± 0.1 m), and a frame without a fix is the prediction. It starts once 0.2 s of IMU record and a fix are \
                       in (status `imu aligning` before)"

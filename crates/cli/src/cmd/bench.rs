@@ -117,7 +117,7 @@ pub struct RunArgs {
     pub budget: bool,
     /// A previous run's output folder: compare with it (ΔMAE per method × group with a paired
     /// bootstrap interval over frames) and exit 1 on a regression. Needs the same seed, frame
-    /// limit and detector.
+    /// limit, detector and realism.
     #[arg(long, value_name = "DIR")]
     pub baseline: Option<PathBuf>,
     #[command(flatten)]

@@ -318,11 +318,12 @@ impl SpeedEstimator for ImuIntegration {
                 self.aligned = Some(Aligned { v0, gamma });
             } else {
                 let fix = match &mut self.init {
-                    ImuInit::Radar(aids) => aids
-                        .iter_mut()
-                        .find_map(|m| m.estimate(input).ok().and_then(|e| e.velocity))
-                        // A planar fix (v_z not observed) is taken with v_z = 0.
-                        .map(|v| v.vector_m_s()),
+                    // The fix `radar-inertial` takes, with the fit's v_z (a planar fix is
+                    // taken with v_z = 0).
+                    ImuInit::Radar(aids) => {
+                        crate::methods::radar_inertial::first_fix(aids, input, false)
+                            .map(|(v, _)| v.vector_m_s())
+                    }
                     ImuInit::Known { .. } => None,
                 };
                 if let Some(v) = fix.map(vec3).filter(|v| v.iter().all(|x| x.is_finite())) {

@@ -57,11 +57,11 @@
 //! (dof = rows) is not used; at the third in a row the prediction, not the fixes, is taken
 //! to have drifted: the velocity's covariance is widened by the innovation and the fix is
 //! used (gravity, bias and height keep what they know). Only an update that cannot be made
-//! at all restarts the filter from the current fix. The fallback method's fix is not used
-//! where the first method's segmentation found no static group (all points dynamic, or a
-//! tie): the fallback's single-frame consensus is then a mover's. A frame without a fix (the radar method
-//! gave none, the frame was zero-filled or dropped) is the prediction, with its grown
-//! covariance. Before the start there is no estimate (`imu aligning`). A new capture (time
+//! at all restarts the filter from the current fix. A fallback method's fix is not used
+//! where an earlier method's segmentation found no static group (all points dynamic, or a
+//! tie): `kellner`'s single-frame consensus is then a mover's ([`first_fix`]). A frame without
+//! a fix (the radar method gave none, the frame was zero-filled or dropped) is the
+//! prediction, with its grown covariance. Before the start there is no estimate (`imu aligning`). A new capture (time
 //! going back, another first IMU sample) starts afresh.
 //!
 //! **Output**: the frame-mean velocity `Φ̄_v x + ū_v` (plus `ω̄ × r` for a lever arm r) with
@@ -224,7 +224,7 @@ struct State {
 /// among the extended objects' points), and `kellner`'s fixes in the sub-Doppler band are
 /// bin-quantised (15–28 mm/s off at 15–28 mm/s); measured, lab world, `radar-inertial` MAE:
 /// 15 mm/s run 7.26 → 0.32 mm/s, UAV 12.47 → 9.61, "3 static" 0.50 → 0.32 (19 → 25 of 30
-/// frames); the ideal world's unchanged to 0.03 mm/s.
+/// frames); the ideal world's within 0.35 mm/s of before.
 pub(crate) fn fix_chain(seed: u64) -> Vec<Box<dyn SpeedEstimator>> {
     vec![
         Box::new(crate::methods::doppler_lsq::DopplerLsq::default()),
@@ -233,6 +233,58 @@ pub(crate) fn fix_chain(seed: u64) -> Vec<Box<dyn SpeedEstimator>> {
         )),
         Box::new(crate::methods::kellner::Kellner::new(seed)),
     ]
+}
+
+/// A frame's radar fix from `chain` ([`fix_chain`]), as `radar-inertial` fuses it and the `imu`
+/// baseline aligns with it: (velocity, static points).
+///
+/// Every method sees every frame (each keeps a temporal history that the frames it missed
+/// would leave cold), and the first velocity is taken — but not a later method's where an
+/// earlier one's segmentation found no static group (all points dynamic, or two groups that
+/// tie): there `kellner` takes its largest single-frame consensus, a mover's (on one corner and
+/// a car, 1.24 m/s for 0.25 m/s, which as `radar-inertial`'s start the IMU carried for 25
+/// frames). With `planar` the fix is planar, v_z left to the IMU (and the height hold), as
+/// `radar-inertial` takes it: a 3-D fit's v_z
+/// reads the floor-bounce paths of the static points as points of the world (with the default
+/// detector, on the UAV and hand-held scenes, `doppler-lsq`'s v_z is 20 and 35 mm/s high in
+/// every frame, ≈ 0.1 of the horizontal speed, at a σ of 1–8 mm/s; docs/SCENES.md), and
+/// `kellner`'s v_z on the hand-held scene is 45–60 mm/s off at a σ of 6–24 mm/s (its RANSAC fit
+/// over a few points at nearly one elevation); neither can be gated early on. (The `imu`
+/// baseline takes the fits' v_z as they come: measured with planar fixes it is 8.07 mm/s on the
+/// hand-held stick instead of 14.89, over frames from 0.5 s on, where `radar-inertial`'s MAE
+/// holds its first frames at a σ of 0.16–0.44 m/s; not adopted in Stop 21.)
+pub(crate) fn first_fix(
+    chain: &mut [Box<dyn SpeedEstimator>],
+    input: &FrameInput<'_>,
+    planar: bool,
+) -> Option<(Velocity, usize)> {
+    let (mut fix, mut veto) = (None, false);
+    for m in chain.iter_mut() {
+        match m.estimate(input) {
+            Ok(e) => {
+                if fix.is_none() && !veto {
+                    fix = e.velocity.map(|mut v| {
+                        if planar && v.z_m_s.is_some() {
+                            v.z_m_s = None;
+                            for k in 0..3 {
+                                v.covariance_m2_s2[2][k] = 0.0;
+                                v.covariance_m2_s2[k][2] = 0.0;
+                            }
+                        }
+                        (v, e.n_static)
+                    });
+                }
+            }
+            Err(err) => {
+                veto |= fix.is_none()
+                    && matches!(
+                        err,
+                        NoEstimate::AllDynamic { .. } | NoEstimate::Ambiguous { .. }
+                    );
+            }
+        }
+    }
+    fix
 }
 
 /// The radar-inertial filter.
@@ -716,46 +768,7 @@ impl SpeedEstimator for RadarInertial {
             self.first_imu_t_s = first.t_s;
         }
         self.last_frame_t_s = input.t_s;
-        // The first radar method with a velocity; the first always sees every frame (its
-        // history depends on it). Every fix is taken planar, v_z left to the IMU and the
-        // height hold: a 3-D fit's v_z reads the floor-bounce paths of the static points as
-        // points of the world (with the default detector, on the UAV and hand-held scenes,
-        // `doppler-lsq`'s v_z is 20 and 35 mm/s high in every frame, ≈ 0.1 of the horizontal
-        // speed, at a σ of 1–8 mm/s; docs/SCENES.md), and `kellner`'s v_z on the hand-held
-        // scene is 45–60 mm/s off at a σ of 6–24 mm/s (its RANSAC fit over a few points at
-        // nearly one elevation); the filter, whose v_z is still uncertain by decimetres per
-        // second early on, cannot gate either.
-        let mut veto = false;
-        let fix = self.radar.iter_mut().enumerate().find_map(|(i, m)| {
-            let e = m
-                .estimate(input)
-                .map_err(|err| {
-                    veto |= i == 0
-                        && matches!(
-                            err,
-                            NoEstimate::AllDynamic { .. } | NoEstimate::Ambiguous { .. }
-                        );
-                })
-                .ok();
-            e.and_then(|e| {
-                e.velocity.map(|mut v| {
-                    if v.z_m_s.is_some() {
-                        v.z_m_s = None;
-                        for k in 0..3 {
-                            v.covariance_m2_s2[2][k] = 0.0;
-                            v.covariance_m2_s2[k][2] = 0.0;
-                        }
-                    }
-                    (v, e.n_static, i)
-                })
-            })
-        });
-        // A fallback's fix (`doppler-interp`'s, or `kellner`'s from one frame alone) is not used
-        // where the first method's segmentation found no static group (all points dynamic, or
-        // two groups that tie): there `kellner` takes the largest consensus, a mover's — on one
-        // corner and a car, 1.24 m/s for 0.25 m/s, which as a start the IMU carried for 25
-        // frames, and which as an update three refusals in a row would force in.
-        let fix = fix.filter(|f| f.2 == 0 || !veto).map(|(v, n, _)| (v, n));
+        let fix = first_fix(&mut self.radar, input, true);
         match self.filter(input, fix)? {
             Outcome::Done(e) => Ok(*e),
             Outcome::Diverged => {
@@ -877,6 +890,86 @@ mod tests {
                 diagnostics: Diagnostics::default(),
             })
         }
+    }
+
+    /// A radar method with one scripted answer (a 3-D velocity of 0.2 m/s along y, or a
+    /// refusal) that counts its calls.
+    struct Scripted {
+        refusal: Option<fn() -> NoEstimate>,
+        calls: std::sync::Arc<std::sync::atomic::AtomicUsize>,
+    }
+
+    impl SpeedEstimator for Scripted {
+        fn name(&self) -> &'static str {
+            "scripted"
+        }
+        fn estimate(&mut self, _: &FrameInput<'_>) -> Result<Estimate, NoEstimate> {
+            self.calls
+                .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if let Some(r) = self.refusal {
+                return Err(r());
+            }
+            Ok(Estimate {
+                speed_m_s: 0.2,
+                sigma_speed_m_s: 1e-3,
+                velocity: Some(Velocity {
+                    x_m_s: 0.0,
+                    y_m_s: 0.2,
+                    z_m_s: Some(0.02),
+                    covariance_m2_s2: [[1e-6, 0.0, 1e-7], [0.0, 1e-6, 0.0], [1e-7, 0.0, 1e-6]],
+                    vz_gradient: None,
+                }),
+                heading_rad: None,
+                n_static: 4,
+                diagnostics: Diagnostics::default(),
+            })
+        }
+    }
+
+    #[test]
+    fn the_first_fix_is_planar_every_method_runs_and_a_segmentation_refusal_vetoes_later_ones() {
+        let cfg = cfg();
+        let frame = AdcFrame::zeros(0, FrameShape::from(&cfg));
+        let input = FrameInput::new(&frame, &cfg);
+        let fit = || NoEstimate::NoDetections;
+        let all_dynamic = || NoEstimate::AllDynamic {
+            n_points: 4,
+            largest: 2,
+            needed: 3,
+        };
+        let run = |script: &[Option<fn() -> NoEstimate>]| {
+            let calls: Vec<_> = script.iter().map(|_| Default::default()).collect();
+            let mut chain: Vec<Box<dyn SpeedEstimator>> = script
+                .iter()
+                .zip(&calls)
+                .map(
+                    |(&refusal, c): (_, &std::sync::Arc<std::sync::atomic::AtomicUsize>)| {
+                        Box::new(Scripted {
+                            refusal,
+                            calls: c.clone(),
+                        }) as Box<dyn SpeedEstimator>
+                    },
+                )
+                .collect();
+            let fix = first_fix(&mut chain, &input, true);
+            assert!(
+                calls
+                    .iter()
+                    .all(|c| c.load(std::sync::atomic::Ordering::Relaxed) == 1),
+                "every method sees the frame"
+            );
+            fix
+        };
+        // The first velocity, planar: v_z and its covariance row and column dropped.
+        let (v, n) = run(&[Some(fit), None, None]).unwrap();
+        assert_eq!((v.y_m_s, v.z_m_s, n), (0.2, None, 4));
+        assert_eq!(v.covariance_m2_s2[0][2], 0.0);
+        assert_eq!(v.covariance_m2_s2[2][2], 0.0);
+        // An earlier method's segmentation refusal — the first's or a later fallback's —
+        // vetoes the methods after it; a method's own velocity before it is kept.
+        assert!(run(&[Some(all_dynamic), None]).is_none());
+        assert!(run(&[Some(fit), Some(all_dynamic), None]).is_none());
+        assert!(run(&[None, Some(all_dynamic), None]).is_some());
     }
 
     /// One estimate against the frame-mean truth: the horizontal and vertical errors (m/s)
