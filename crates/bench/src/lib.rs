@@ -36,7 +36,7 @@ mod verdict;
 // Suites and scenes.
 pub use suite::{
     Origin, PAPER_SUITE_REALISM, SuiteEntry, SuiteError, embedded_suite, folder_suite,
-    shard as shard_suite,
+    shard as shard_suite, suite_realism,
 };
 
 // Running a suite: validation up front, one scene at a time, in-process methods.

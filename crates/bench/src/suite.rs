@@ -101,6 +101,15 @@ fn normalize(p: &Path) -> PathBuf {
 /// library's tests run them as written; `--realism ideal` gives the ideal world's suite.
 pub const PAPER_SUITE_REALISM: egoradar_scene::RealismProfile = egoradar_scene::RealismProfile::Lab;
 
+/// The realism a bench run builds its scenes with: the user's (`--realism`, `realism=`), else
+/// [`PAPER_SUITE_REALISM`] for the embedded suite, else each file's own (`None`).
+pub fn suite_realism(
+    named: Option<egoradar_scene::RealismProfile>,
+    embedded: bool,
+) -> Option<egoradar_scene::RealismProfile> {
+    named.or_else(|| embedded.then_some(PAPER_SUITE_REALISM))
+}
+
 /// The embedded default suite, sorted by name.
 pub fn embedded_suite() -> Vec<SuiteEntry> {
     let mut v: Vec<SuiteEntry> = embedded::EMBEDDED_SCENES

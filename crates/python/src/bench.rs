@@ -183,21 +183,13 @@ pub(crate) fn bench<'py>(
         None => (embedded_suite(), "embedded paper suite".into()),
     };
     // As the CLI's `--realism`: the embedded paper suite runs in the lab world unless named.
-    let realism = match realism {
-        None => None,
-        Some("ideal") => Some(egoradar_scene::RealismProfile::Ideal),
-        Some("lab") => Some(egoradar_scene::RealismProfile::Lab),
-        Some(other) => {
-            return Err(input(format!(
-                "realism: unknown {other:?} (known: ideal, lab)"
-            )));
-        }
-    }
-    .or_else(|| {
-        suite
-            .is_none()
-            .then_some(egoradar_bench::PAPER_SUITE_REALISM)
-    });
+    let named = realism
+        .map(|s| {
+            egoradar_scene::RealismProfile::parse(s)
+                .ok_or_else(|| input(format!("realism: unknown {s:?} (known: ideal, lab)")))
+        })
+        .transpose()?;
+    let realism = egoradar_bench::suite_realism(named, suite.is_none());
     for e in &mut entries {
         e.realism = realism;
     }

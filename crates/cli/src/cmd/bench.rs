@@ -245,11 +245,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         None => (embedded_suite(), "embedded paper suite".into()),
     };
     // The embedded paper suite runs in the lab world unless `--realism` says otherwise.
-    let realism = r.realism.map(|p| p.profile()).or_else(|| {
-        r.suite_dir
-            .is_none()
-            .then_some(egoradar_bench::PAPER_SUITE_REALISM)
-    });
+    let realism =
+        egoradar_bench::suite_realism(r.realism.map(|p| p.profile()), r.suite_dir.is_none());
     for e in &mut entries {
         e.realism = realism;
     }
