@@ -29,8 +29,7 @@ impl CfarKind {
 /// [`CfarParams::kind`] over both sides, circular).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum RangeTest {
-    /// [`CfarParams::kind`] over the training cells of both sides.
-    #[default]
+    /// [`CfarParams::kind`] over the training cells of both sides (the default until Stop 21).
     Both,
     /// The smaller of the two sides' training-cell means — cell averaging on each side,
     /// whatever [`CfarParams::kind`] ("smallest of", SO/CASO-CFAR:
@@ -48,6 +47,9 @@ pub enum RangeTest {
     /// narrower than the guard and training cells (the band's width is `v·(1 − cos θ_max)` over
     /// the bin width: 3 bins at 0.25 m/s and ±60° for the paper's configuration; at higher speeds
     /// or wider fields the Doppler test masks part of the band too) (`docs/REALISM.md`).
+    /// The default (Stop 21), so that a serialised [`CfarParams`] without the field reads as
+    /// [`CfarParams::default`] does.
+    #[default]
     Off,
 }
 
@@ -325,6 +327,16 @@ mod tests {
             );
             assert_eq!(out, vec![(30, 5)], "{kind:?}");
         }
+    }
+
+    #[test]
+    fn a_missing_range_test_reads_as_the_default_detector() {
+        let full = serde_json::to_value(CfarParams::default()).unwrap();
+        let mut without = full.clone();
+        without.as_object_mut().unwrap().remove("range_test");
+        let read: CfarParams = serde_json::from_value(without).unwrap();
+        assert_eq!(read, CfarParams::default());
+        assert_eq!(RangeTest::default(), CfarParams::default().range_test);
     }
 
     /// `detect` over the whole map with the default parameters and `range_test` (a Hann range
