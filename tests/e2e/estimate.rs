@@ -148,7 +148,9 @@ fn estimate_writes_rows_and_mae() {
         );
     }
     // The paper's single-frame segmentation for radartrack: on this clean scene (three static
-    // points, no mover) it finds the same static set, so the same speed in every frame.
+    // points, no mover) it finds the same static set (the n_static column), and the same speed
+    // within 0.1 mm/s in every frame — not the same bytes: the paper's pipeline keeps the
+    // segmentation's heading, the default takes it from the static points' Doppler fit.
     let paper = egoradar(&[
         "estimate",
         tmp.path().to_str().unwrap(),
@@ -161,15 +163,23 @@ fn estimate_writes_rows_and_mae() {
         "{}",
         String::from_utf8_lossy(&paper.stderr)
     );
-    let rt = |t: &str| -> Vec<String> {
+    let rt = |t: &str| -> Vec<(f64, String)> {
         t.lines()
             .filter(|l| l.contains(",radartrack,"))
-            .map(|l| l.split(',').nth(2).unwrap().to_string())
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[2].parse::<f64>().unwrap(), f[8].to_string())
+            })
             .collect()
     };
     let paper_text = String::from_utf8(paper.stdout).unwrap();
-    assert_eq!(rt(&paper_text).len(), 3);
-    assert_eq!(rt(&paper_text), rt(&text), "{paper_text}");
+    let (paper_rows, rows) = (rt(&paper_text), rt(&text));
+    assert_eq!(paper_rows.len(), 3);
+    assert_eq!(rows.len(), 3);
+    for ((sp, np), (s, n)) in paper_rows.iter().zip(&rows) {
+        assert_eq!(np, n, "{paper_text}");
+        assert!((sp - s).abs() < 1e-4, "{sp} vs {s}: {paper_text}");
+    }
     // The OS-CFAR detector finds the same clean scene's points: same speeds within 1 mm/s.
     let os = egoradar(&[
         "estimate",

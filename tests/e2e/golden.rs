@@ -260,15 +260,15 @@ fn a_three_scene_report_is_byte_for_byte_the_golden_one() {
         &[
             (
                 "results.csv",
-                "6a39368077fb04272e19fa51f464a74eaafc948653f6ea07fcb8f5ccce89a248",
+                "15ec304111d87d394c77beff48354edb80280833d4dde1a8256a92fd22c77118",
             ),
             (
                 "results.json",
-                "88dbd6001e00381b63a5dbdd3f6d18b9fbd846267b7b7d584ee08e105f206622",
+                "0bfcb0e1d0ce1d0bb80e8ba5b28b47cfc69acd60243225dc23a5fcca6e285908",
             ),
             (
                 "report.md",
-                "b87ed1d2997d996fcc14cbc758886a6ede948d203324ca0804b624d229b5083e",
+                "1044172a79babcf2ac08c094e6f2d3980782b8d095b952a8a8ff36d865efb0d9",
             ),
             (
                 "run.json",

@@ -86,7 +86,7 @@ pub(crate) fn methods_section(methods: &[String]) -> String {
     for m in methods {
         let what = match m.as_str() {
             "radartrack" => {
-                "the paper's phase method (segmentation, heading, phase unwrapping, kinematic quartic, mode) with its published errors corrected"
+                "the paper's phase method (segmentation, heading, phase unwrapping, kinematic quartic, mode) with its published errors corrected; 3-D where the static points' elevations observe v_z (from their Doppler), planar otherwise"
             }
             "doppler-lsq" => {
                 "ours: per static point the ML slow-time frequency after beamforming the 12 virtual channels, then a robust least-squares velocity fit"

@@ -311,8 +311,9 @@ fn coverage_on_a_default_scene_at_10_db_full() {
 }
 
 /// Points spread in elevation (±12°): the LS methods estimate v_z (within 4σ of the truth);
-/// in one plane they report it absent; radartrack's quartic is a speed-along-heading model and
-/// always reports it absent.
+/// in one plane they report it absent. radartrack's quartic is a speed along the heading; it
+/// takes v_z from its static points' Doppler where they spread in elevation (its step 9), so
+/// the same holds for it.
 #[test]
 fn vz_is_estimated_with_elevation_spread_and_absent_in_a_plane() {
     let cfg = paper_cfg();
@@ -353,7 +354,7 @@ fn vz_is_estimated_with_elevation_spread_and_absent_in_a_plane() {
                 .estimate(&FrameInput::new(&f, &cfg).with_front_end(&prod));
             let e = e.unwrap_or_else(|r| panic!("{m} spread={spread}: {r}"));
             let vel = e.velocity.expect("a velocity");
-            match (spread && m != "radartrack", vel.z_m_s) {
+            match (spread, vel.z_m_s) {
                 (true, Some(vz)) => {
                     let s = vel.covariance_m2_s2[2][2].sqrt();
                     assert!(

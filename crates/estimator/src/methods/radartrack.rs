@@ -34,9 +34,30 @@
 //!    alike: `δs = s·(ĥ·δû)/(ĥ·û)`, added per point at the direction-cosine bounds. When the
 //!    points' own modes disagree beyond their noise (χ² test, [`consistency_scale`], eq. 10),
 //!    the variance takes the Birge ratio. σ is never
-//!    below the speed's CRB. The heading's own error (no prior) is not propagated: with the
-//!    true heading as a prior the RMSE and the coverage do not change (clean 10 dB: 16.9 vs
-//!    17.1 mm/s, 85.5 % both, before this σ).
+//!    below the speed's CRB. The heading's own error enters through step 9 (on a clean scene
+//!    it hardly matters: with the true heading as a prior the RMSE and the coverage did not
+//!    change, clean 10 dB: 16.9 vs 17.1 mm/s, 85.5 % both, before this σ; among few static
+//!    points on a hand-held stick it is 5–28°).
+//! 9. Direction and vertical velocity from the Doppler (not in the paper, whose platform is
+//!    planar and whose heading is the segmentation's): the LS fit of `v_r,i = −û_i·v` over the
+//!    static points with their interpolated Doppler — the fit `doppler-interp` makes, its residual
+//!    test included ([`crate::fit::fit_velocity`], `docs/CRB.md` §4–§6) — 3-D where their
+//!    elevations spread ≥ 10° ([`crate::fit::choose_model`]), planar otherwise, gives the heading
+//!    α = atan2(v_x, v_y) and, where observed, v_z. Each bin's range rate is cleared of the
+//!    vertical motion's share before the quartic (`ṙ_h = c·Θ + u_z·v_z`, first order over the
+//!    frame's milliseconds, `u_z = sin φ` of the bin), and step 3's static-Doppler test expects
+//!    it. The estimate is `v = (s sin α, s cos α, v_z)`, s the mode; its covariance is
+//!    `A·Σ_src·Aᵀ` over the independent sources (the phase noise of s, σ_h; the fit's heading
+//!    and v_z, `J·Σ_fit·Jᵀ`), `A` their first-order map onto v through the mode's mean
+//!    sensitivities `∂s/∂v_z = −u_z/cos v` and `∂s/∂α = −s·tan(θ − α)` ([`compose_velocity`]).
+//!    Where that fit is refused, under a heading prior (the prior's heading is exact), and with
+//!    `--paper-segmentation` (the paper's pipeline), the segmentation's heading is kept, its
+//!    error is not propagated, and the estimate is planar; a planar estimate reports its
+//!    `∂v/∂v_z` (what a true v_z, taken as 0, does to it). Measured, embedded suite (lab world),
+//!    `radartrack`: hand-held 41.2 → 38.7 mm/s, UAV 37.7 → 29.7, implausible rows 15 → 10; the
+//!    same fit without its residual test would give 26.3 and 16.8 mm/s but 5.8 → 9.3 mm/s among
+//!    the movers of `stress_movers_outnumber` (headings 9–18° off from a fit the test refuses),
+//!    so the test stays (docs/PHYSICS.md §5).
 
 use super::{FrontEndCache, direction, heading_unit};
 use crate::crb::direction_cosine_crb;
@@ -90,6 +111,8 @@ pub(crate) struct RadarTrack {
     pub params: RadarTrackParams,
     cache: FrontEndCache,
     pool: ResidualPool,
+    /// The residual pool of the Doppler direction fit ([`doppler_direction`]).
+    vz_pool: ResidualPool,
     segmenter: super::Segmenter,
 }
 
@@ -112,6 +135,7 @@ impl RadarTrack {
             params,
             cache: FrontEndCache::new(FrontEndConfig::default()),
             pool: ResidualPool::default(),
+            vz_pool: ResidualPool::default(),
             segmenter,
         }
     }
@@ -175,7 +199,14 @@ impl SpeedEstimator for RadarTrack {
         let seg = self
             .segmenter
             .segment(p, input.t_s, input.prior, &prm.segment)?;
-        let alpha = seg.heading_rad;
+        // Step 9: the direction (and v_z, where observed) from the static points' Doppler.
+        let dd = if prm.paper_segmentation {
+            None
+        } else {
+            doppler_direction(p, &seg, input, &mut self.vz_pool)
+        };
+        let alpha = dd.as_ref().map_or(seg.heading_rad, |d| d.heading_rad());
+        let vz_m_s = dd.as_ref().and_then(|d| d.vz_m_s()).unwrap_or(0.0);
         let (k_lo, k_hi) = p.bin_range;
         // 3. Candidate bins.
         let snrs: Vec<f64> = (k_lo..k_hi).map(|k| p.profile_snr(k)).collect();
@@ -206,6 +237,9 @@ impl SpeedEstimator for RadarTrack {
         };
         let mut ts = Vec::new();
         let mut phase = Vec::new();
+        // Per sample: ∂s/∂v_z and tan(θ − α) (∂s/∂α = −s·tan(θ − α)), step 9.
+        let mut vz_sens: Vec<f64> = Vec::new();
+        let mut tan_off: Vec<f64> = Vec::new();
         let mut z = vec![Complex64::default(); p.n_virtual()];
         for &(k, pi) in &bins {
             let Some(ds) = dominant_doppler(p, k, prm.dominance_ratio_db) else {
@@ -223,8 +257,10 @@ impl SpeedEstimator for RadarTrack {
             // segmentation's 3σ gate. The paper's pipeline has no such test.
             if !prm.paper_segmentation {
                 let (el, az) = (r.angle.elevation_rad, r.angle.azimuth_rad);
-                let v = seg.velocity_xy_m_s;
-                let expected = -el.cos() * (az.sin() * v[0] + az.cos() * v[1]);
+                let v = dd.as_ref().map_or(seg.velocity_xy_m_s, |d| {
+                    [d.velocity_m_s[0], d.velocity_m_s[1]]
+                });
+                let expected = -el.cos() * (az.sin() * v[0] + az.cos() * v[1]) - el.sin() * vz_m_s;
                 let measured = p.timing.velocity_of_cycles(r.f_cycles);
                 if !((measured - expected).abs() <= 3.0 * seg.sigma_m_s) {
                     continue;
@@ -282,6 +318,8 @@ impl SpeedEstimator for RadarTrack {
                 continue;
             }
             let kk = r0 * cosv;
+            // The bin's range rate less the vertical motion's share `−u_z·v_z` (step 9).
+            let vz_rate = ang.elevation_rad.sin() * vz_m_s;
             // 5–6. One root per loop, with its relative noise scale (step 8): given the
             // observed y_l, the phase of loop l has variance σ²/(2|y_l|²) (observed
             // information), so the rate from loops a, b has a standard deviation
@@ -289,7 +327,7 @@ impl SpeedEstimator for RadarTrack {
             let before = samples.len();
             for (l, &rate_l) in rate.iter().enumerate().take(l_n) {
                 let t = p.timing.centred_time_s(l, 0) - t_ref;
-                if let Some(v) = speed_from_sample(t, kk, r0, c_phase * rate_l) {
+                if let Some(v) = speed_from_sample(t, kk, r0, c_phase * rate_l + vz_rate) {
                     let (a, b) = (l.saturating_sub(1), (l + 1).min(l_n - 1));
                     let w = (1.0 / y[a].norm_sqr() + 1.0 / y[b].norm_sqr()).sqrt() / (b - a) as f64;
                     samples.push(v);
@@ -309,6 +347,11 @@ impl SpeedEstimator for RadarTrack {
                     ((gx * sux).powi(2) + if gz == 0.0 { 0.0 } else { (gz * suz).powi(2) }).sqrt()
                         / cosv.abs();
                 bin_terms.push((pi, before, samples.len(), ang_term));
+                // ∂s/∂v_z of this bin's samples: `s ≈ −ṙ/cos v`, `ṙ ∋ −u_z·v_z`.
+                let dsdvz = -ang.elevation_rad.sin() / cosv;
+                vz_sens.extend(std::iter::repeat_n(dsdvz, samples.len() - before));
+                let t_off = (ang.azimuth_rad - alpha).tan();
+                tan_off.extend(std::iter::repeat_n(t_off, samples.len() - before));
                 diag.selected_bins.push(k);
                 diag.unwrapped_phases.push(BinPhase {
                     range_bin: k,
@@ -326,8 +369,9 @@ impl SpeedEstimator for RadarTrack {
         let hi = percentile(&samples, 99.0).unwrap_or(mode) + 4.0 * h;
         diag.roots_histogram = Some(histogram(&samples, lo, hi, 64));
         diag.mode_bandwidth_m_s = Some(h);
-        let (speed, alpha) = super::resolve_signed(mode, alpha, input.prior, &p.timing)?;
-        check_aliasing(speed, p.timing.max_velocity_m_s)?;
+        let alpha0 = alpha;
+        let (speed_h, alpha) = super::resolve_signed(mode, alpha0, input.prior, &p.timing)?;
+        check_aliasing(speed_h, p.timing.max_velocity_m_s)?;
         // 8. Uncertainty, never below the CRB of the speed along the heading.
         let crb = {
             let pts: Vec<_> = seg
@@ -336,11 +380,11 @@ impl SpeedEstimator for RadarTrack {
                 .map(|&i| crate::crb::point_bound(p, &p.points[i]))
                 .collect();
             let hu = heading_unit(alpha);
-            let v = [speed * hu[0], speed * hu[1], 0.0];
+            let v = [speed_h * hu[0], speed_h * hu[1], 0.0];
             crate::crb::speed_crb_m_s(&pts, v, crate::crb::VelocityModel::KnownHeading(alpha))
                 .unwrap_or(0.0)
         };
-        let sigma = mode_sigma(
+        let sigma_h = mode_sigma(
             &samples,
             &tags,
             &scales,
@@ -352,35 +396,213 @@ impl SpeedEstimator for RadarTrack {
         .max(crb);
         // An exactly determined static set (confirmed by the history) has no redundancy to
         // show model error: charge the fit's allowance σ_sys, as `fit_velocity` does.
-        let sigma = if seg.history_redundant {
-            sigma.hypot(crate::fit::FitOptions::default().systematic_m_s)
+        let sigma_h = if seg.history_redundant {
+            sigma_h.hypot(crate::fit::FitOptions::default().systematic_m_s)
         } else {
-            sigma
+            sigma_h
         };
+        // Step 9: a shift common to the samples moves the mode by their mean sensitivity.
+        let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len().max(1) as f64;
+        let g_z = mean(&vz_sens);
+        let g_a = -mode * mean(&tan_off);
+        let vel = compose_velocity(mode, alpha0, sigma_h, g_z, g_a, dd.as_ref());
+        let speed = vel.vector_m_s().iter().map(|x| x * x).sum::<f64>().sqrt();
+        check_aliasing(speed, p.timing.max_velocity_m_s)?;
+        let sigma = vel.sigma_speed_m_s().max(crb);
         super::check_precision(sigma, &p.timing)?;
-        let u = heading_unit(alpha);
-        let mut cov = [[0.0; 3]; 3];
-        for i in 0..2 {
-            for j in 0..2 {
-                cov[i][j] = sigma * sigma * u[i] * u[j];
-            }
-        }
         Ok(Estimate {
             speed_m_s: speed,
             sigma_speed_m_s: sigma,
-            velocity: Some(Velocity {
-                x_m_s: speed * u[0],
-                y_m_s: speed * u[1],
-                z_m_s: None,
-                covariance_m2_s2: cov,
-                // The quartic's speed along the heading is not a linear fit: its v_z
-                // sensitivity is not computed.
-                vz_gradient: None,
-            }),
+            velocity: Some(vel),
             heading_rad: Some(alpha),
             n_static: seg.static_idx.len(),
             diagnostics: diag,
         })
+    }
+}
+
+/// The static points' Doppler velocity fit (step 9): the LS fit of `v_r,i = −û_i·v`
+/// ([`crate::fit::fit_velocity`], its residual test and Birge ratio, pooled over frames) over
+/// the segmentation's static points with their interpolated Doppler, as `doppler-interp` makes
+/// it — 3-D where [`crate::fit::choose_model`] finds the elevations spread (≥ 10°), planar
+/// otherwise.
+#[derive(Debug, Clone)]
+struct DopplerDirection {
+    /// The fitted velocity (m/s, radar frame; v_z 0 when not estimated).
+    velocity_m_s: [f64; 3],
+    /// Its covariance (m²/s²).
+    covariance_m2_s2: [[f64; 3]; 3],
+    /// Whether v_z was estimated.
+    vz_observed: bool,
+    /// `∂v/∂v_z` of a planar fit (the true v_z's leak, `docs/CRB.md` §8).
+    vz_gradient: Option<[f64; 3]>,
+}
+
+impl DopplerDirection {
+    /// Heading `atan2(v_x, v_y)` (rad, from boresight toward +x).
+    fn heading_rad(&self) -> f64 {
+        self.velocity_m_s[0].atan2(self.velocity_m_s[1])
+    }
+
+    /// v_z (m/s) where estimated.
+    fn vz_m_s(&self) -> Option<f64> {
+        self.vz_observed.then_some(self.velocity_m_s[2])
+    }
+
+    /// `∂α/∂v` (1/(m/s)) of the heading: `(v_y, −v_x, 0)/(v_x² + v_y²)`.
+    fn heading_jacobian(&self) -> [f64; 3] {
+        let [x, y, _] = self.velocity_m_s;
+        let r2 = x * x + y * y;
+        if r2 > 0.0 {
+            [y / r2, -x / r2, 0.0]
+        } else {
+            [0.0; 3]
+        }
+    }
+}
+
+/// [`DopplerDirection`] of the frame; `None` under a heading prior (the heading is then the
+/// prior's, exactly), or when the fit is refused (radartrack then keeps the segmentation's
+/// heading, whose error it does not propagate, and is planar).
+fn doppler_direction(
+    p: &FrontEndProduct,
+    seg: &crate::segment::Segmentation,
+    input: &FrameInput<'_>,
+    pool: &mut ResidualPool,
+) -> Option<DopplerDirection> {
+    use super::doppler::{MIN_ELEVATION_SPREAD_RAD, QUINN_EFFICIENCY, quinn_radial_velocity};
+    let pts: Vec<crate::crb::PointSigma> = seg
+        .static_idx
+        .iter()
+        .map(|&i| {
+            let pt = &p.points[i];
+            let mut b = crate::crb::point_bound(p, pt);
+            b.radial_velocity_m_s = quinn_radial_velocity(p, pt);
+            b.sigma_vr_m_s *= QUINN_EFFICIENCY;
+            b
+        })
+        .collect();
+    let model = crate::fit::choose_model(&pts, input.heading_prior_rad(), MIN_ELEVATION_SPREAD_RAD);
+    if matches!(model, crate::crb::VelocityModel::KnownHeading(_)) {
+        return None;
+    }
+    let opts = crate::fit::FitOptions {
+        allow_exact: seg.history_redundant,
+        ..crate::fit::FitOptions::default()
+    };
+    // v_z is observed where the 3-D fit holds it within the precision limit every estimate
+    // must meet (`MAX_SIGMA_BINS` Doppler bins, `check_precision`): an elevation spread just
+    // past 10° can leave it at ±0.6 m/s, which would refuse the whole estimate; the planar
+    // fit is taken then, and the estimate reports its v_z gradient instead.
+    let limit = super::MAX_SIGMA_BINS * p.timing.velocity_bin_m_s;
+    let full = matches!(model, crate::crb::VelocityModel::Full)
+        .then(|| crate::fit::fit_velocity(&pts, model, &opts).ok())
+        .flatten()
+        .filter(|f| f.velocity().covariance_m2_s2[2][2].sqrt() <= limit);
+    let planar = || crate::fit::fit_velocity(&pts, crate::crb::VelocityModel::Planar, &opts);
+    let mut fit = match full.map_or_else(planar, Ok) {
+        Ok(f) => f,
+        Err(_) => {
+            // Refused: the segmentation's own estimate — unweighted planar LS of the points'
+            // radial velocities over the static set, the refit of `temporal.rs` — with its
+            // sandwich covariance scaled by the Birge ratio and no residual test: its heading
+            // is the one the phase then uses, and the residuals that failed the test widen
+            // its σ instead of leaving the heading's error out.
+            let own: Vec<crate::crb::PointSigma> = seg
+                .static_idx
+                .iter()
+                .map(|&i| crate::crb::point_bound(p, &p.points[i]))
+                .collect();
+            let opts = crate::fit::FitOptions {
+                weighted: false,
+                false_alarm: 0.0,
+                allow_exact: seg.history_redundant,
+                ..crate::fit::FitOptions::default()
+            };
+            crate::fit::fit_velocity(&own, crate::crb::VelocityModel::Planar, &opts).ok()?
+        }
+    };
+    pool.widen(&mut fit);
+    let vel = fit.velocity();
+    let out = DopplerDirection {
+        velocity_m_s: vel.vector_m_s(),
+        covariance_m2_s2: vel.covariance_m2_s2,
+        vz_observed: vel.z_m_s.is_some(),
+        vz_gradient: vel.vz_gradient,
+    };
+    (out.velocity_m_s.iter().all(|x| x.is_finite())
+        && out.covariance_m2_s2.iter().flatten().all(|x| x.is_finite())
+        && out.heading_rad().is_finite())
+    .then_some(out)
+}
+
+/// The velocity `v = (s·sin α, s·cos α, v_z)` of the phase speed `s` (the samples' mode along
+/// `alpha_rad`, signed) with its covariance (step 9): `Σ_v = A·Σ_src·Aᵀ` over the independent
+/// sources — the phase noise of s (σ_h), and the Doppler fit's heading and v_z
+/// (`J·Σ_fit·Jᵀ`, J their Jacobian) — with `A` the first-order map of each onto v; `g_z`, `g_a`
+/// are the mode's `∂s/∂v_z` and `∂s/∂α`. Without `dd` (a heading prior, or a refused fit) only
+/// σ_h enters. A planar result reports `∂v/∂v_z`, through s and through the fit's heading.
+fn compose_velocity(
+    s: f64,
+    alpha_rad: f64,
+    sigma_h: f64,
+    g_z: f64,
+    g_a: f64,
+    dd: Option<&DopplerDirection>,
+) -> Velocity {
+    let (sa, ca) = alpha_rad.sin_cos();
+    // Columns: phase noise, heading, v_z.
+    let a = [
+        [sa, sa * g_a + s * ca, sa * g_z],
+        [ca, ca * g_a - s * sa, ca * g_z],
+        [0.0, 0.0, 1.0],
+    ];
+    let mut src = [[0.0; 3]; 3];
+    src[0][0] = sigma_h * sigma_h;
+    let vz_observed = dd.is_some_and(|d| d.vz_observed);
+    if let Some(d) = dd {
+        let ja = d.heading_jacobian();
+        let jz = [0.0, 0.0, 1.0];
+        let c = &d.covariance_m2_s2;
+        let quad = |x: &[f64; 3], y: &[f64; 3]| -> f64 {
+            (0..3)
+                .map(|i| (0..3).map(|j| x[i] * c[i][j] * y[j]).sum::<f64>())
+                .sum()
+        };
+        src[1][1] = quad(&ja, &ja);
+        if vz_observed {
+            src[1][2] = quad(&ja, &jz);
+            src[2][1] = src[1][2];
+            src[2][2] = quad(&jz, &jz);
+        }
+    }
+    let mut cov = [[0.0; 3]; 3];
+    for (i, row) in cov.iter_mut().enumerate() {
+        for (j, c) in row.iter_mut().enumerate() {
+            *c = (0..3)
+                .map(|k| (0..3).map(|l| a[i][k] * src[k][l] * a[j][l]).sum::<f64>())
+                .sum();
+        }
+    }
+    let vz_gradient = (!vz_observed)
+        .then(|| {
+            let da = dd
+                .and_then(|d| d.vz_gradient.map(|g| (d.heading_jacobian(), g)))
+                .map_or(0.0, |(j, g)| j[0] * g[0] + j[1] * g[1] + j[2] * g[2]);
+            [a[0][1] * da + a[0][2], a[1][1] * da + a[1][2], 0.0]
+        })
+        .filter(|g| g.iter().all(|x| x.is_finite()));
+    let z_m_s = if vz_observed {
+        dd.map(|d| d.velocity_m_s[2])
+    } else {
+        None
+    };
+    Velocity {
+        x_m_s: s * sa,
+        y_m_s: s * ca,
+        z_m_s,
+        covariance_m2_s2: cov,
+        vz_gradient,
     }
 }
 
@@ -513,4 +735,110 @@ fn consistency_scale(
         1.0
     };
     (own, Some((t, dof)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The velocity of (phase-noise error `e_h`, fitted Doppler velocity `w`) as step 9 makes
+    /// it: α from w, v_z from w, s moved by its sensitivities from where they were evaluated.
+    fn model(s0: f64, w0: [f64; 3], g_z: f64, g_a: f64, e_h: f64, w: [f64; 3]) -> [f64; 3] {
+        let (a0, a) = (w0[0].atan2(w0[1]), w[0].atan2(w[1]));
+        let s = s0 + e_h + g_a * (a - a0) + g_z * (w[2] - w0[2]);
+        [s * a.sin(), s * a.cos(), w[2]]
+    }
+
+    #[test]
+    fn the_composed_covariance_is_the_first_order_propagation_of_its_sources() {
+        let (s0, w0, g_z, g_a, sigma_h) = (0.7, [0.14, 0.68, 0.05], -0.15, -0.21, 1.3e-3);
+        let c = [[4e-6, 1e-6, -5e-7], [1e-6, 2e-6, 3e-7], [-5e-7, 3e-7, 9e-6]];
+        let dd = DopplerDirection {
+            velocity_m_s: w0,
+            covariance_m2_s2: c,
+            vz_observed: true,
+            vz_gradient: None,
+        };
+        let v = compose_velocity(s0, dd.heading_rad(), sigma_h, g_z, g_a, Some(&dd));
+        assert_eq!(v.z_m_s, Some(w0[2]));
+        // Numerical Jacobian over (e_h, w_x, w_y, w_z) and Σ_src = diag(σ_h², C).
+        let h = 1e-7;
+        let mut jac = [[0.0; 4]; 3];
+        for k in 0..4 {
+            let (mut e, mut w) = (0.0, w0);
+            if k == 0 {
+                e = h;
+            } else {
+                w[k - 1] += h;
+            }
+            let (mut em, mut wm) = (0.0, w0);
+            if k == 0 {
+                em = -h;
+            } else {
+                wm[k - 1] -= h;
+            }
+            let (p, m) = (
+                model(s0, w0, g_z, g_a, e, w),
+                model(s0, w0, g_z, g_a, em, wm),
+            );
+            for i in 0..3 {
+                jac[i][k] = (p[i] - m[i]) / (2.0 * h);
+            }
+        }
+        let src = |k: usize, l: usize| -> f64 {
+            match (k, l) {
+                (0, 0) => sigma_h * sigma_h,
+                (0, _) | (_, 0) => 0.0,
+                _ => c[k - 1][l - 1],
+            }
+        };
+        for i in 0..3 {
+            for j in 0..3 {
+                let want: f64 = (0..4)
+                    .map(|k| {
+                        (0..4)
+                            .map(|l| jac[i][k] * src(k, l) * jac[j][l])
+                            .sum::<f64>()
+                    })
+                    .sum();
+                let got = v.covariance_m2_s2[i][j];
+                assert!(
+                    (got - want).abs() <= 1e-5 * want.abs().max(1e-12),
+                    "Σ[{i}][{j}] {got:e} vs {want:e}"
+                );
+            }
+        }
+        assert!(v.vz_gradient.is_none());
+    }
+
+    #[test]
+    fn a_planar_result_reports_the_leak_of_a_true_vz_through_its_speed_and_its_heading() {
+        let (s0, w0, g_z, g_a) = (0.5, [0.1, 0.49, 0.0], -0.12, 0.08);
+        // The planar fit's own ∂w/∂v_z (its heading moves with a true v_z).
+        let gw = [0.04, -0.02, 0.0];
+        let dd = DopplerDirection {
+            velocity_m_s: w0,
+            covariance_m2_s2: [[1e-6, 0.0, 0.0], [0.0, 1e-6, 0.0], [0.0; 3]],
+            vz_observed: false,
+            vz_gradient: Some(gw),
+        };
+        let v = compose_velocity(s0, dd.heading_rad(), 1e-3, g_z, g_a, Some(&dd));
+        assert_eq!(v.z_m_s, None);
+        assert_eq!(v.covariance_m2_s2[2], [0.0; 3]);
+        let g = v.vz_gradient.expect("a planar result's gradient");
+        // A true v_z moves the fit by gw·v_z and the phase speed by g_z·v_z (through its range
+        // rate, with the heading the fit gives).
+        let at = |vz: f64| {
+            let w = [w0[0] + gw[0] * vz, w0[1] + gw[1] * vz, 0.0];
+            let (a0, a) = (w0[0].atan2(w0[1]), w[0].atan2(w[1]));
+            let s = s0 + g_z * vz + g_a * (a - a0);
+            [s * a.sin(), s * a.cos()]
+        };
+        let h = 1e-6;
+        let (p, m) = (at(h), at(-h));
+        for i in 0..2 {
+            let want = (p[i] - m[i]) / (2.0 * h);
+            assert!((g[i] - want).abs() < 1e-7, "∂v_{i}/∂v_z {} vs {want}", g[i]);
+        }
+    }
 }
