@@ -27,7 +27,11 @@
 //!   points' elevations) that the next frames share. A method keeps the last
 //!   [`POOL_FRAMES`] frames' (χ²_s, E[χ²_s]); when their sum rejects the noise model at
 //!   [`POOL_FALSE_ALARM`], the covariance takes the pooled ratio `Σχ²_s/ΣE[χ²_s]` where it
-//!   exceeds the frame's own.
+//!   exceeds the frame's own. An exactly determined fit, which already charges each point
+//!   `s_i² + σ_sys²`, takes `max(R·s_i², s_i² + σ_sys²)` per point instead of `R·(s_i² +
+//!   σ_sys²)`: the pooled ratio is measured against `s_i²`, and scaling the allowance by it
+//!   counted the model error twice (in the ideal world, where `s_i` is a few µm/s and R ~ 10⁵,
+//!   a 2-point fit's σ became 2.9 m/s).
 //! - A speed past λ_eff/(4T) is [`NoEstimate::Aliased`].
 //! - Without v_z in the model, the fit gives `∂v/∂v_z` ([`VelocityFit::vz_gradient`]): how far
 //!   a true v_z, taken as 0, moves it through the points' elevations (`docs/CRB.md` §8, eq. 12).
@@ -106,6 +110,9 @@ pub struct VelocityFit {
     /// v_z ([`crate::estimate::Velocity::vz_gradient`]; `docs/CRB.md` §8, eq. 12); `None` for
     /// `Full`, or where the normal matrix does not invert or the result is not finite.
     pub vz_gradient: Option<[f64; 3]>,
+    /// For an exactly determined fit: `(H⁻¹, s_i², σ_sys²)`, from which [`ResidualPool::widen`]
+    /// recomputes the covariance with widened per-point variances (module docs).
+    pub(crate) exact_parts: Option<(DMatrix<f64>, Vec<f64>, f64)>,
 }
 
 /// The residual χ² of a method's last [`POOL_FRAMES`] accepted fits (module docs; `docs/CRB.md`
@@ -118,9 +125,24 @@ pub(crate) struct ResidualPool {
 impl ResidualPool {
     /// Add `fit`'s (χ²_s, E[χ²_s]) and widen its covariance by the pooled ratio
     /// `R = Σχ²_s/ΣE[χ²_s]` when `Σχ²_s` exceeds the `1 − POOL_FALSE_ALARM` quantile of
-    /// χ²(round ΣE) and `R` exceeds the fit's own scale. Never narrows.
+    /// χ²(round ΣE) and `R` exceeds the fit's own scale. Never narrows. An exactly
+    /// determined fit, whose covariance already holds `s_i² + σ_sys²`, takes
+    /// `max(R·s_i², s_i² + σ_sys²)` per point instead (module docs).
     pub(crate) fn widen(&mut self, fit: &mut VelocityFit) {
         let ratio = self.pooled_ratio(fit.chi2_s, fit.expected_chi2);
+        if let Some((h_inv, s2, sys2)) = &fit.exact_parts {
+            // An exact fit's covariance already charges each point s_i² + σ_sys²; the pooled
+            // ratio R is measured against s_i² alone, so a point's variance becomes
+            // max(R·s_i², s_i² + σ_sys²), not R·(s_i² + σ_sys²). With n = p the covariance is
+            // H⁻¹·diag(v_i)·H⁻ᵀ whatever the weights.
+            if ratio > 1.0 {
+                let v: Vec<f64> = s2.iter().map(|s| (ratio * s).max(s + sys2)).collect();
+                let d = DMatrix::from_diagonal(&DVector::from_row_slice(&v));
+                fit.param_cov = h_inv * d * h_inv.transpose();
+                fit.covariance_scale = ratio;
+            }
+            return;
+        }
         if ratio > fit.covariance_scale {
             fit.param_cov *= ratio / fit.covariance_scale;
             fit.covariance_scale = ratio;
@@ -397,6 +419,10 @@ pub fn fit_velocity(
         expected_chi2,
         covariance_scale: birge,
         vz_gradient,
+        exact_parts: (dof == 0 && n == np)
+            .then(|| h.clone().try_inverse())
+            .flatten()
+            .map(|h_inv| (h_inv, s2.clone(), opts.systematic_m_s.powi(2))),
     };
     // The speed's σ (gᵀΣg) can still overflow where Σ is finite but huge.
     if !fit.velocity().sigma_speed_m_s().is_finite() {
@@ -591,6 +617,32 @@ mod tests {
         assert!(wide.covariance_scale > fit.covariance_scale);
         let k = wide.covariance_scale / fit.covariance_scale;
         assert!((wide.param_cov[(0, 0)] / fit.param_cov[(0, 0)] - k).abs() < 1e-9 * k);
+    }
+    /// An exact fit widened by the pool takes max(R·s_i², s_i² + σ_sys²) per point: its
+    /// allowance stands where the pooled excess is smaller, and R·s_i² replaces it (not
+    /// R·(s_i² + σ_sys²)) where larger.
+    #[test]
+    fn a_pooled_ratio_widens_an_exact_fit_once() {
+        let opts = FitOptions {
+            allow_exact: true,
+            ..FitOptions::default()
+        };
+        let sys2 = opts.systematic_m_s.powi(2);
+        for (s, expect) in [(1e-4, 1.0), (1e-3, 15.0 * 1e-6 / (1e-6 + sys2))] {
+            let pts = planar_points(&[(-0.3, 0.2), (0.4, 0.15)], s);
+            let fit = fit_velocity(&pts, VelocityModel::Planar, &opts).unwrap();
+            assert_eq!(fit.dof, 0);
+            let mut pool = ResidualPool::default();
+            for _ in 0..5 {
+                pool.pooled_ratio(30.0, 2.0); // R = 150/10 = 15, beyond the 1 % quantile
+            }
+            let mut wide = fit.clone();
+            pool.widen(&mut wide);
+            for i in 0..2 {
+                let k = wide.param_cov[(i, i)] / fit.param_cov[(i, i)];
+                assert!((k - expect).abs() < 1e-9 * expect, "s {s}: {k} vs {expect}");
+            }
+        }
     }
     use crate::methods::direction;
 
