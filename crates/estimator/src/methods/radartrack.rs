@@ -50,14 +50,17 @@
 //!    `A·Σ_src·Aᵀ` over the independent sources (the phase noise of s, σ_h; the fit's heading
 //!    and v_z, `J·Σ_fit·Jᵀ`), `A` their first-order map onto v through the mode's mean
 //!    sensitivities `∂s/∂v_z = −u_z/cos v` and `∂s/∂α = −s·tan(θ − α)` ([`compose_velocity`]).
-//!    Where that fit is refused, under a heading prior (the prior's heading is exact), and with
+//!    The 3-D fit is taken only where it holds v_z within `MAX_SIGMA_BINS` Doppler bins, else
+//!    the planar one. Where the weighted fit fails its residual test, the segmentation's own
+//!    refit (unweighted planar LS, Birge-scaled sandwich covariance, no test) gives the heading
+//!    and its error. Under a heading prior (the prior's heading is exact) and with
 //!    `--paper-segmentation` (the paper's pipeline), the segmentation's heading is kept, its
 //!    error is not propagated, and the estimate is planar; a planar estimate reports its
 //!    `∂v/∂v_z` (what a true v_z, taken as 0, does to it). Measured, embedded suite (lab world),
-//!    `radartrack`: hand-held 41.2 → 38.7 mm/s, UAV 37.7 → 29.7, implausible rows 15 → 10; the
-//!    same fit without its residual test would give 26.3 and 16.8 mm/s but 5.8 → 9.3 mm/s among
-//!    the movers of `stress_movers_outnumber` (headings 9–18° off from a fit the test refuses),
-//!    so the test stays (docs/PHYSICS.md §5).
+//!    `radartrack`: UAV 37.7 → 29.0 mm/s, hand-held 41.2 → 40.9, implausible rows 15 → 1, 2σ
+//!    coverage UAV 40 → 61 %, hand-held 8 → 68 %; the same fit without its residual test gave
+//!    lower MAE but 5.8 → 9.3 mm/s among the movers of `stress_movers_outnumber` (headings
+//!    9–18° off from a fit the test refuses), so the test stays (docs/PHYSICS.md §5).
 
 use super::{FrontEndCache, direction, heading_unit};
 use crate::crb::direction_cosine_crb;
@@ -461,8 +464,10 @@ impl DopplerDirection {
     }
 }
 
-/// [`DopplerDirection`] of the frame; `None` under a heading prior (the heading is then the
-/// prior's, exactly), or when the fit is refused (radartrack then keeps the segmentation's
+/// [`DopplerDirection`] of the frame: the weighted fit (3-D where it holds v_z within
+/// `MAX_SIGMA_BINS` bins, else planar), else, where its residual test refuses it, the
+/// segmentation's unweighted refit. `None` under a heading prior (the heading is then the
+/// prior's, exactly) or when even the refit fails (radartrack then keeps the segmentation's
 /// heading, whose error it does not propagate, and is planar).
 fn doppler_direction(
     p: &FrontEndProduct,
@@ -540,7 +545,8 @@ fn doppler_direction(
 /// `alpha_rad`, signed) with its covariance (step 9): `Σ_v = A·Σ_src·Aᵀ` over the independent
 /// sources — the phase noise of s (σ_h), and the Doppler fit's heading and v_z
 /// (`J·Σ_fit·Jᵀ`, J their Jacobian) — with `A` the first-order map of each onto v; `g_z`, `g_a`
-/// are the mode's `∂s/∂v_z` and `∂s/∂α`. Without `dd` (a heading prior, or a refused fit) only
+/// are the mode's `∂s/∂v_z` and `∂s/∂α`. Without `dd` (a heading prior,
+/// `--paper-segmentation`, or no fit at all) only
 /// σ_h enters. A planar result reports `∂v/∂v_z`, through s and through the fit's heading.
 fn compose_velocity(
     s: f64,
