@@ -104,7 +104,9 @@ pub struct VelocityFit {
     pub chi2_s: f64,
     /// Its expectation under the noise model, `tr(S⁻¹MSMᵀ)` (module docs).
     pub expected_chi2: f64,
-    /// The factor applied to the covariance (≥ 1; 1 without the Birge ratio).
+    /// The factor applied to the covariance (≥ 1; 1 without the Birge ratio). For an exact
+    /// fit widened by the pooled residuals over frames, the pooled ratio R, applied per point as
+    /// `max(R·s_i², s_i² + σ_sys²)` (module docs), not as one factor.
     pub covariance_scale: f64,
     /// `∂v/∂v_z` of the fitted velocity (radar frame) for a model that does not estimate
     /// v_z ([`crate::estimate::Velocity::vz_gradient`]; `docs/CRB.md` §8, eq. 12); `None` for
