@@ -96,6 +96,16 @@ pub(crate) fn quinn_radial_velocity(p: &FrontEndProduct, pt: &Point) -> f64 {
 /// bin uniform): measured by `freq::tests::quinn2_efficiency` (Monte Carlo, N = 182).
 pub(crate) const QUINN_EFFICIENCY: f64 = 1.15;
 
+/// A point's measurement as `doppler-interp` fits it: its bound ([`point_bound`]) with the
+/// Quinn-2 radial velocity and [`QUINN_EFFICIENCY`] × the radial-velocity CRB (module docs).
+/// `radartrack`'s direction fit (its step 9) uses the same.
+pub(crate) fn quinn_point(p: &FrontEndProduct, pt: &Point) -> PointSigma {
+    let mut b = point_bound(p, pt);
+    b.radial_velocity_m_s = quinn_radial_velocity(p, pt);
+    b.sigma_vr_m_s *= QUINN_EFFICIENCY;
+    b
+}
+
 impl SpeedEstimator for DopplerBaseline {
     fn name(&self) -> &'static str {
         match self.kind {
@@ -115,18 +125,15 @@ impl SpeedEstimator for DopplerBaseline {
             .iter()
             .map(|&i| {
                 let pt = &p.points[i];
-                let mut b = point_bound(p, pt);
                 match kind {
                     DopplerKind::Argmax => {
+                        let mut b = point_bound(p, pt);
                         b.radial_velocity_m_s = pt.doppler_bin as f64 * bin;
                         b.sigma_vr_m_s = (bin * bin / 12.0 + b.sigma_vr_m_s.powi(2)).sqrt();
+                        b
                     }
-                    DopplerKind::Quinn2 => {
-                        b.radial_velocity_m_s = quinn_radial_velocity(p, pt);
-                        b.sigma_vr_m_s *= QUINN_EFFICIENCY;
-                    }
+                    DopplerKind::Quinn2 => quinn_point(p, pt),
                 }
-                b
             })
             .collect();
         let model = choose_model(&pts, input.heading_prior_rad(), MIN_ELEVATION_SPREAD_RAD);

@@ -208,8 +208,8 @@ impl SpeedEstimator for RadarTrack {
         } else {
             doppler_direction(p, &seg, input, &mut self.vz_pool)
         };
-        let alpha = dd.as_ref().map_or(seg.heading_rad, |d| d.heading_rad());
-        let vz_m_s = dd.as_ref().and_then(|d| d.vz_m_s()).unwrap_or(0.0);
+        let alpha = dd.as_ref().map_or(seg.heading_rad, heading_of);
+        let vz_m_s = dd.as_ref().and_then(|d| d.z_m_s).unwrap_or(0.0);
         let (k_lo, k_hi) = p.bin_range;
         // 3. Candidate bins.
         let snrs: Vec<f64> = (k_lo..k_hi).map(|k| p.profile_snr(k)).collect();
@@ -260,9 +260,9 @@ impl SpeedEstimator for RadarTrack {
             // segmentation's 3σ gate. The paper's pipeline has no such test.
             if !prm.paper_segmentation {
                 let (el, az) = (r.angle.elevation_rad, r.angle.azimuth_rad);
-                let v = dd.as_ref().map_or(seg.velocity_xy_m_s, |d| {
-                    [d.velocity_m_s[0], d.velocity_m_s[1]]
-                });
+                let v = dd
+                    .as_ref()
+                    .map_or(seg.velocity_xy_m_s, |d| [d.x_m_s, d.y_m_s]);
                 let expected = -el.cos() * (az.sin() * v[0] + az.cos() * v[1]) - el.sin() * vz_m_s;
                 let measured = p.timing.velocity_of_cycles(r.f_cycles);
                 if !((measured - expected).abs() <= 3.0 * seg.sigma_m_s) {
@@ -424,47 +424,25 @@ impl SpeedEstimator for RadarTrack {
     }
 }
 
-/// The static points' Doppler velocity fit (step 9): the LS fit of `v_r,i = −û_i·v`
-/// ([`crate::fit::fit_velocity`], its residual test and Birge ratio, pooled over frames) over
-/// the segmentation's static points with their interpolated Doppler, as `doppler-interp` makes
-/// it — 3-D where [`crate::fit::choose_model`] finds the elevations spread (≥ 10°), planar
-/// otherwise.
-#[derive(Debug, Clone)]
-struct DopplerDirection {
-    /// The fitted velocity (m/s, radar frame; v_z 0 when not estimated).
-    velocity_m_s: [f64; 3],
-    /// Its covariance (m²/s²).
-    covariance_m2_s2: [[f64; 3]; 3],
-    /// Whether v_z was estimated.
-    vz_observed: bool,
-    /// `∂v/∂v_z` of a planar fit (the true v_z's leak, `docs/CRB.md` §8).
-    vz_gradient: Option<[f64; 3]>,
+/// Heading `atan2(v_x, v_y)` of a velocity (rad, from boresight toward +x).
+fn heading_of(v: &Velocity) -> f64 {
+    v.x_m_s.atan2(v.y_m_s)
 }
 
-impl DopplerDirection {
-    /// Heading `atan2(v_x, v_y)` (rad, from boresight toward +x).
-    fn heading_rad(&self) -> f64 {
-        self.velocity_m_s[0].atan2(self.velocity_m_s[1])
-    }
-
-    /// v_z (m/s) where estimated.
-    fn vz_m_s(&self) -> Option<f64> {
-        self.vz_observed.then_some(self.velocity_m_s[2])
-    }
-
-    /// `∂α/∂v` (1/(m/s)) of the heading: `(v_y, −v_x, 0)/(v_x² + v_y²)`.
-    fn heading_jacobian(&self) -> [f64; 3] {
-        let [x, y, _] = self.velocity_m_s;
-        let r2 = x * x + y * y;
-        if r2 > 0.0 {
-            [y / r2, -x / r2, 0.0]
-        } else {
-            [0.0; 3]
-        }
+/// `∂α/∂v` (1/(m/s)) of [`heading_of`]: `(v_y, −v_x, 0)/(v_x² + v_y²)`.
+fn heading_jacobian(v: &Velocity) -> [f64; 3] {
+    let (x, y) = (v.x_m_s, v.y_m_s);
+    let r2 = x * x + y * y;
+    if r2 > 0.0 {
+        [y / r2, -x / r2, 0.0]
+    } else {
+        [0.0; 3]
     }
 }
 
-/// [`DopplerDirection`] of the frame: the weighted fit (3-D where it holds v_z within
+/// The static points' Doppler velocity fit of the frame (step 9; [`crate::fit::fit_velocity`]
+/// over their interpolated Doppler, as `doppler-interp` makes it, pooled over frames): the
+/// weighted fit (3-D where it holds v_z within
 /// `MAX_SIGMA_BINS` bins, else planar), else, where its residual test refuses it, the
 /// segmentation's unweighted refit. `None` under a heading prior (the heading is then the
 /// prior's, exactly) or when even the refit fails (radartrack then keeps the segmentation's
@@ -474,18 +452,12 @@ fn doppler_direction(
     seg: &crate::segment::Segmentation,
     input: &FrameInput<'_>,
     pool: &mut ResidualPool,
-) -> Option<DopplerDirection> {
-    use super::doppler::{MIN_ELEVATION_SPREAD_RAD, QUINN_EFFICIENCY, quinn_radial_velocity};
+) -> Option<Velocity> {
+    use super::doppler::{MIN_ELEVATION_SPREAD_RAD, quinn_point};
     let pts: Vec<crate::crb::PointSigma> = seg
         .static_idx
         .iter()
-        .map(|&i| {
-            let pt = &p.points[i];
-            let mut b = crate::crb::point_bound(p, pt);
-            b.radial_velocity_m_s = quinn_radial_velocity(p, pt);
-            b.sigma_vr_m_s *= QUINN_EFFICIENCY;
-            b
-        })
+        .map(|&i| quinn_point(p, &p.points[i]))
         .collect();
     let model = crate::fit::choose_model(&pts, input.heading_prior_rad(), MIN_ELEVATION_SPREAD_RAD);
     if matches!(model, crate::crb::VelocityModel::KnownHeading(_)) {
@@ -529,16 +501,10 @@ fn doppler_direction(
     };
     pool.widen(&mut fit);
     let vel = fit.velocity();
-    let out = DopplerDirection {
-        velocity_m_s: vel.vector_m_s(),
-        covariance_m2_s2: vel.covariance_m2_s2,
-        vz_observed: vel.z_m_s.is_some(),
-        vz_gradient: vel.vz_gradient,
-    };
-    (out.velocity_m_s.iter().all(|x| x.is_finite())
-        && out.covariance_m2_s2.iter().flatten().all(|x| x.is_finite())
-        && out.heading_rad().is_finite())
-    .then_some(out)
+    (vel.vector_m_s().iter().all(|x| x.is_finite())
+        && vel.covariance_m2_s2.iter().flatten().all(|x| x.is_finite())
+        && heading_of(&vel).is_finite())
+    .then_some(vel)
 }
 
 /// The velocity `v = (s·sin α, s·cos α, v_z)` of the phase speed `s` (the samples' mode along
@@ -554,7 +520,7 @@ fn compose_velocity(
     sigma_h: f64,
     g_z: f64,
     g_a: f64,
-    dd: Option<&DopplerDirection>,
+    dd: Option<&Velocity>,
 ) -> Velocity {
     let (sa, ca) = alpha_rad.sin_cos();
     // Columns: phase noise, heading, v_z.
@@ -565,9 +531,9 @@ fn compose_velocity(
     ];
     let mut src = [[0.0; 3]; 3];
     src[0][0] = sigma_h * sigma_h;
-    let vz_observed = dd.is_some_and(|d| d.vz_observed);
+    let vz_observed = dd.is_some_and(|d| d.z_m_s.is_some());
     if let Some(d) = dd {
-        let ja = d.heading_jacobian();
+        let ja = heading_jacobian(d);
         let jz = [0.0, 0.0, 1.0];
         let c = &d.covariance_m2_s2;
         let quad = |x: &[f64; 3], y: &[f64; 3]| -> f64 {
@@ -593,20 +559,15 @@ fn compose_velocity(
     let vz_gradient = (!vz_observed)
         .then(|| {
             let da = dd
-                .and_then(|d| d.vz_gradient.map(|g| (d.heading_jacobian(), g)))
+                .and_then(|d| d.vz_gradient.map(|g| (heading_jacobian(d), g)))
                 .map_or(0.0, |(j, g)| j[0] * g[0] + j[1] * g[1] + j[2] * g[2]);
             [a[0][1] * da + a[0][2], a[1][1] * da + a[1][2], 0.0]
         })
         .filter(|g| g.iter().all(|x| x.is_finite()));
-    let z_m_s = if vz_observed {
-        dd.map(|d| d.velocity_m_s[2])
-    } else {
-        None
-    };
     Velocity {
         x_m_s: s * sa,
         y_m_s: s * ca,
-        z_m_s,
+        z_m_s: dd.and_then(|d| d.z_m_s),
         covariance_m2_s2: cov,
         vz_gradient,
     }
@@ -759,13 +720,14 @@ mod tests {
     fn the_composed_covariance_is_the_first_order_propagation_of_its_sources() {
         let (s0, w0, g_z, g_a, sigma_h) = (0.7, [0.14, 0.68, 0.05], -0.15, -0.21, 1.3e-3);
         let c = [[4e-6, 1e-6, -5e-7], [1e-6, 2e-6, 3e-7], [-5e-7, 3e-7, 9e-6]];
-        let dd = DopplerDirection {
-            velocity_m_s: w0,
+        let dd = Velocity {
+            x_m_s: w0[0],
+            y_m_s: w0[1],
+            z_m_s: Some(w0[2]),
             covariance_m2_s2: c,
-            vz_observed: true,
             vz_gradient: None,
         };
-        let v = compose_velocity(s0, dd.heading_rad(), sigma_h, g_z, g_a, Some(&dd));
+        let v = compose_velocity(s0, heading_of(&dd), sigma_h, g_z, g_a, Some(&dd));
         assert_eq!(v.z_m_s, Some(w0[2]));
         // Numerical Jacobian over (e_h, w_x, w_y, w_z) and Σ_src = diag(σ_h², C).
         let h = 1e-7;
@@ -822,13 +784,14 @@ mod tests {
         let (s0, w0, g_z, g_a) = (0.5, [0.1, 0.49, 0.0], -0.12, 0.08);
         // The planar fit's own ∂w/∂v_z (its heading moves with a true v_z).
         let gw = [0.04, -0.02, 0.0];
-        let dd = DopplerDirection {
-            velocity_m_s: w0,
+        let dd = Velocity {
+            x_m_s: w0[0],
+            y_m_s: w0[1],
+            z_m_s: None,
             covariance_m2_s2: [[1e-6, 0.0, 0.0], [0.0, 1e-6, 0.0], [0.0; 3]],
-            vz_observed: false,
             vz_gradient: Some(gw),
         };
-        let v = compose_velocity(s0, dd.heading_rad(), 1e-3, g_z, g_a, Some(&dd));
+        let v = compose_velocity(s0, heading_of(&dd), 1e-3, g_z, g_a, Some(&dd));
         assert_eq!(v.z_m_s, None);
         assert_eq!(v.covariance_m2_s2[2], [0.0; 3]);
         let g = v.vz_gradient.expect("a planar result's gradient");
